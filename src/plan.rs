@@ -1,0 +1,193 @@
+//! One-shot planning (the stepper run to the end), the figures of a route,
+//! and, when there is no route, why: the moves each rule rejected and the
+//! smallest relaxation of each limit alone that gives a route.
+
+use crate::airspace::CellId;
+use crate::geometry::Vec2;
+use crate::rules::{Rules, Terms};
+use crate::search::{Route, Search, SetupError, Stats};
+use std::time::{Duration, Instant};
+
+/// The closest another aircraft came.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Separation {
+    pub distance_nmi: f64,
+    pub time_s: f64,
+    pub callsign: String,
+}
+
+/// The outcome of one plan.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    pub route: Option<Route>,
+    /// The cost terms of the route.
+    pub terms: Option<Terms>,
+    /// The closest approach of any traffic along the route, if there is
+    /// traffic.
+    pub min_separation: Option<Separation>,
+    pub stats: Stats,
+    pub elapsed: Duration,
+}
+
+impl Plan {
+    pub fn found(&self) -> bool {
+        self.route.is_some()
+    }
+}
+
+/// Plans the query `rules` with a reusable search (its buffers are kept).
+pub fn plan_with(search: &mut Search, rules: Rules) -> Result<Plan, SetupError> {
+    let t = Instant::now();
+    search.reset(rules)?;
+    let route = search.run();
+    let elapsed = t.elapsed();
+    let rules = search.rules();
+    let terms = route.as_ref().map(|r| rules.terms(&r.cells));
+    let min_separation = route.as_ref().and_then(|r| min_separation(rules, r));
+    Ok(Plan {
+        route,
+        terms,
+        min_separation,
+        stats: *search.stats(),
+        elapsed,
+    })
+}
+
+/// Plans the query `rules`; `dijkstra` sets H = 0.
+pub fn plan(rules: &Rules, dijkstra: bool) -> Result<Plan, SetupError> {
+    let mut search = Search::new(rules.clone(), dijkstra)?;
+    plan_with(&mut search, rules.clone())
+}
+
+/// The positions of a route's nodes, nmi.
+pub fn positions(rules: &Rules, cells: &[CellId]) -> Vec<Vec2> {
+    cells.iter().map(|&c| rules.grid.centre(c)).collect()
+}
+
+/// The closest approach of any of the query's traffic to a route.
+pub fn min_separation(rules: &Rules, route: &Route) -> Option<Separation> {
+    let pts = positions(rules, &route.cells);
+    let mut best: Option<Separation> = None;
+    let mut consider = |d: f64, t: f64, cs: &str| {
+        if best.as_ref().is_none_or(|b| d < b.distance_nmi) {
+            best = Some(Separation {
+                distance_nmi: d,
+                time_s: t,
+                callsign: cs.to_string(),
+            });
+        }
+    };
+    for x in rules.traffic.iter() {
+        if pts.len() == 1 {
+            if let Some(p) = x.position_at(route.times[0]) {
+                consider((p - pts[0]).norm(), route.times[0], &x.callsign);
+            }
+            continue;
+        }
+        for i in 1..pts.len() {
+            if let Some((d, t)) =
+                x.closest_approach(pts[i - 1], route.times[i - 1], pts[i], route.times[i])
+            {
+                consider(d, t, &x.callsign);
+            }
+        }
+    }
+    best
+}
+
+/// The smallest change of each limit alone that gives a route.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Relaxations {
+    /// The least Amax, degrees, with which a route exists (if any does).
+    pub amax_deg: Option<f64>,
+    /// The least Dmax with which a route exists: `Some(None)` when only
+    /// removing the limit gives one, `None` when not even that does.
+    pub dmax_nmi: Option<Option<f64>>,
+    /// The greatest separation limit, nmi, with which a route exists
+    /// (found by bisection to 0.01 nmi).
+    pub separation_nmi: Option<f64>,
+}
+
+/// Finds, by replanning, the smallest relaxation of Amax, of Dmax and of
+/// the separation limit (each alone) that makes a route exist.
+///
+/// Each limit only ever removes routes, so a looser limit has at least the
+/// routes of a tighter one; where time is kept in the states this holds for
+/// routes, not exactly for the search's state space, so the values are the
+/// smallest found by the search over the candidates.
+pub fn relaxations(rules: &Rules, dijkstra: bool) -> Result<Relaxations, SetupError> {
+    let mut search = Search::new(rules.clone(), dijkstra)?;
+    let mut feasible = |r: Rules| -> Result<bool, SetupError> {
+        search.reset(r)?;
+        Ok(search.run().is_some())
+    };
+    let mut out = Relaxations::default();
+
+    // Amax: the set of allowed routes changes only at the turn angles that
+    // moves can make (and, for the first move, the initial heading's).
+    let mut candidates = rules.moves.distinct_turns();
+    if rules.initial_heading_deg.is_some() {
+        candidates.extend((0..rules.moves.len()).map(|d| rules.turn(None, d)));
+    }
+    candidates.retain(|&a| a > rules.limits.amax_deg);
+    candidates.sort_by(f64::total_cmp);
+    candidates.dedup();
+    for a in candidates {
+        let mut r = rules.clone();
+        r.limits.amax_deg = a.min(180.0);
+        if feasible(r)? {
+            out.amax_deg = Some(a.min(180.0));
+            break;
+        }
+    }
+
+    // Dmax: only the deviations of cells matter.
+    if let Some(dmax) = rules.limits.dmax_nmi {
+        let mut r = rules.clone();
+        r.limits.dmax_nmi = None;
+        if feasible(r)? {
+            let mut devs: Vec<f64> = (0..rules.grid.cell_count() as CellId)
+                .map(|c| rules.deviation(c))
+                .filter(|&d| d > dmax)
+                .collect();
+            devs.sort_by(f64::total_cmp);
+            devs.dedup();
+            // Bisection for the first feasible candidate; "no limit" is
+            // feasible, so if no candidate is, the answer is `Some(None)`.
+            let (mut lo, mut hi) = (0usize, devs.len());
+            while lo < hi {
+                let mid = (lo + hi) / 2;
+                let mut r = rules.clone();
+                r.limits.dmax_nmi = Some(devs[mid]);
+                if feasible(r)? {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            out.dmax_nmi = Some(devs.get(lo).copied());
+        }
+    }
+
+    // Separation: continuous, so bisection.
+    if !rules.traffic.is_empty() && rules.limits.separation_nmi > 0.0 {
+        let with_sep = |s: f64| {
+            let mut r = rules.clone();
+            r.limits.separation_nmi = s;
+            r
+        };
+        if feasible(with_sep(0.0))? {
+            let (mut lo, mut hi) = (0.0, rules.limits.separation_nmi);
+            while hi - lo > 0.01 {
+                let mid = 0.5 * (lo + hi);
+                if feasible(with_sep(mid))? {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            out.separation_nmi = Some((lo * 100.0).floor() / 100.0);
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,269 @@
+//! The plan and flight reports the commands print: text for people, JSON and
+//! GeoJSON for scripts.
+
+use crate::plan::{Plan, Relaxations, positions};
+use crate::rules::{Rule, Rules};
+use crate::simulation::Flight;
+use serde_json::{Value, json};
+use std::fmt::Write;
+
+fn round(x: f64, places: i32) -> f64 {
+    let k = 10f64.powi(places);
+    (x * k).round() / k
+}
+
+fn limits_json(rules: &Rules) -> Value {
+    json!({
+        "amax_deg": rules.limits.amax_deg,
+        "dmax_nmi": rules.limits.dmax_nmi,
+        "separation_nmi": rules.limits.separation_nmi,
+    })
+}
+
+fn rejected_json(plan: &Plan) -> Value {
+    let mut m = serde_json::Map::new();
+    for r in Rule::ALL {
+        m.insert(r.as_str().into(), json!(plan.stats.rejected_by(r)));
+    }
+    Value::Object(m)
+}
+
+fn relax_json(relax: &Relaxations) -> Value {
+    json!({
+        "amax_deg": relax.amax_deg,
+        "dmax_nmi": match relax.dmax_nmi {
+            Some(Some(d)) => json!(d),
+            Some(None) => json!("none"),
+            None => Value::Null,
+        },
+        "separation_nmi": relax.separation_nmi,
+    })
+}
+
+/// The plan as the JSON object documented in the README.
+pub fn plan_json(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: &str) -> Value {
+    let g = &rules.grid;
+    let start = g.centre(rules.start);
+    let goal = g.centre(rules.goal);
+    let mut v = json!({
+        "scenario": name,
+        "status": if plan.found() { "found" } else { "no_path" },
+        "start": [start.x, start.y],
+        "goal": [goal.x, goal.y],
+        "waypoints": plan.route.as_ref().map_or(Vec::new(), |r| {
+            positions(rules, &r.cells).iter().zip(&r.times).map(|(p, t)| json!({
+                "x_nmi": p.x, "y_nmi": p.y, "t_s": round(*t, 3),
+            })).collect()
+        }),
+        "cost": plan.terms.map(|t| json!({
+            "total": t.total,
+            "distance_nmi": t.distance_nmi,
+            "turn_deg": t.turn_deg,
+            "deviation": t.deviation,
+            "turn_cost": t.turn_cost,
+            "deviation_cost": t.deviation_cost,
+        })),
+        "min_separation_nmi": plan.min_separation.as_ref().map(|s| s.distance_nmi),
+        "limits": limits_json(rules),
+        "neighborhood": rules.moves.len(),
+        "search": {
+            "expanded": plan.stats.expanded,
+            "pushed": plan.stats.pushed,
+            "elapsed_ms": round(plan.elapsed.as_secs_f64() * 1e3, 3),
+            "rejected": rejected_json(plan),
+            "algorithm": "astar",
+        },
+    });
+    if let Some(r) = relax {
+        v["why"] = json!({
+            "rejected": rejected_json(plan),
+            "relaxations": relax_json(r),
+        });
+    }
+    v
+}
+
+/// The route as a GeoJSON LineString Feature (x, y in nmi, not degrees).
+pub fn plan_geojson(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: &str) -> Value {
+    let mut props = plan_json(rules, plan, relax, name);
+    let coords: Vec<Value> = props["waypoints"]
+        .as_array()
+        .map(|w| w.iter().map(|p| json!([p["x_nmi"], p["y_nmi"]])).collect())
+        .unwrap_or_default();
+    if let Some(o) = props.as_object_mut() {
+        o.remove("waypoints");
+        o.insert(
+            "coordinates_unit".into(),
+            json!(
+                "nmi: x east, y north, from the area's south-west corner (not longitude/latitude)"
+            ),
+        );
+    }
+    json!({
+        "type": "Feature",
+        "geometry": if coords.is_empty() { Value::Null } else { json!({"type": "LineString", "coordinates": coords}) },
+        "properties": props,
+    })
+}
+
+/// The plan for people.
+pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: &str) -> String {
+    let mut s = String::new();
+    let g = &rules.grid;
+    let (sc, sr) = g.col_row(rules.start);
+    let (gc, gr) = g.col_row(rules.goal);
+    let _ = writeln!(s, "scenario: {name}");
+    let _ = writeln!(
+        s,
+        "limits:   Amax {} deg, Dmax {}, separation {} nmi, {} directions",
+        rules.limits.amax_deg,
+        rules
+            .limits
+            .dmax_nmi
+            .map_or("none".to_string(), |d| format!("{d} nmi")),
+        rules.limits.separation_nmi,
+        rules.moves.len()
+    );
+    let _ = writeln!(s, "from cell ({sc}, {sr}) to cell ({gc}, {gr})");
+    match (&plan.route, &plan.terms) {
+        (Some(route), Some(t)) => {
+            let _ = writeln!(
+                s,
+                "route:    found, {} waypoints, {:.2} nmi, {:.1} s",
+                route.cells.len(),
+                t.distance_nmi,
+                route.times.last().copied().unwrap_or(0.0) - route.times[0]
+            );
+            let _ = writeln!(
+                s,
+                "cost:     {:.3} = distance {:.3} + turn {:.3} ({:.1} deg) + deviation {:.3}",
+                t.total, t.distance_nmi, t.turn_cost, t.turn_deg, t.deviation_cost
+            );
+            match &plan.min_separation {
+                Some(m) => {
+                    let _ = writeln!(
+                        s,
+                        "closest:  {:.2} nmi from {} at t = {:.1} s",
+                        m.distance_nmi, m.callsign, m.time_s
+                    );
+                }
+                None => {
+                    let _ = writeln!(s, "closest:  no traffic");
+                }
+            }
+            let _ = writeln!(s, "waypoints (x nmi, y nmi, t s):");
+            for (p, t) in positions(rules, &route.cells).iter().zip(&route.times) {
+                let _ = writeln!(s, "  {:6.1} {:6.1} {:8.1}", p.x, p.y, t);
+            }
+        }
+        _ => {
+            let _ = writeln!(s, "route:    none");
+            let _ = writeln!(s, "moves rejected by rule:");
+            for r in Rule::ALL {
+                let _ = writeln!(s, "  {:<11} {}", r.as_str(), plan.stats.rejected_by(r));
+            }
+            if let Some(x) = relax {
+                let _ = writeln!(s, "smallest relaxation that gives a route (each alone):");
+                let _ = writeln!(
+                    s,
+                    "  Amax:       {}",
+                    x.amax_deg
+                        .map_or("none works".into(), |a| format!("{a:.2} deg"))
+                );
+                let _ = writeln!(
+                    s,
+                    "  Dmax:       {}",
+                    match x.dmax_nmi {
+                        Some(Some(d)) => format!("{d:.2} nmi"),
+                        Some(None) => "only no limit".into(),
+                        None if rules.limits.dmax_nmi.is_none() => "not limited".into(),
+                        None => "none works".into(),
+                    }
+                );
+                let _ = writeln!(
+                    s,
+                    "  separation: {}",
+                    x.separation_nmi
+                        .map_or("none works".into(), |d| format!("{d:.2} nmi or less"))
+                );
+            }
+        }
+    }
+    let _ = writeln!(
+        s,
+        "search:   {} expanded, {} pushed, {:.3} ms",
+        plan.stats.expanded,
+        plan.stats.pushed,
+        plan.elapsed.as_secs_f64() * 1e3
+    );
+    s
+}
+
+/// A flight as JSON.
+pub fn flight_json(f: &Flight, name: &str) -> Value {
+    json!({
+        "scenario": name,
+        "status": if f.arrived { "arrived" } else { "no_path" },
+        "track": f.track.iter().map(|w| json!({"x_nmi": w.0.x, "y_nmi": w.0.y, "t_s": round(w.1, 3)})).collect::<Vec<_>>(),
+        "replans": f.replans.iter().map(|r| json!({
+            "at_s": r.at_s,
+            "from_s": round(r.from_s, 3),
+            "reason": r.reason,
+            "found": r.found,
+            "cost": r.cost,
+            "elapsed_ms": round(r.elapsed.as_secs_f64() * 1e3, 3),
+        })).collect::<Vec<_>>(),
+        "min_separation_nmi": f.min_separation.as_ref().map(|s| s.distance_nmi),
+        "min_separation": f.min_separation.as_ref().map(|s| json!({"nmi": s.distance_nmi, "t_s": s.time_s, "callsign": s.callsign})),
+        "distance_nmi": f.distance_nmi,
+    })
+}
+
+/// A flight for people.
+pub fn flight_text(f: &Flight, name: &str) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "scenario: {name}");
+    for r in &f.replans {
+        let _ = writeln!(
+            s,
+            "t = {:7.1} s  {}: {}",
+            r.from_s,
+            r.reason,
+            match r.cost {
+                Some(c) if r.found => format!(
+                    "new route, cost {c:.3} ({:.3} ms)",
+                    r.elapsed.as_secs_f64() * 1e3
+                ),
+                _ => "no route".into(),
+            }
+        );
+    }
+    let _ = writeln!(
+        s,
+        "flight:   {}, {:.2} nmi, {:.1} s",
+        if f.arrived {
+            "arrived"
+        } else {
+            "stopped: no route"
+        },
+        f.distance_nmi,
+        f.track.last().map_or(0.0, |w| w.1)
+    );
+    match &f.min_separation {
+        Some(m) => {
+            let _ = writeln!(
+                s,
+                "closest:  {:.2} nmi from {} at t = {:.1} s",
+                m.distance_nmi, m.callsign, m.time_s
+            );
+        }
+        None => {
+            let _ = writeln!(s, "closest:  no traffic");
+        }
+    }
+    let _ = writeln!(s, "track (x nmi, y nmi, t s):");
+    for (p, t) in &f.track {
+        let _ = writeln!(s, "  {:6.1} {:6.1} {:8.1}", p.x, p.y, t);
+    }
+    s
+}

@@ -1,0 +1,455 @@
+//! The rules a route must obey and the cost it is judged by, for one query.
+//!
+//! A move runs in a straight line, at the airplane's constant speed, from a
+//! cell centre to the centre of the cell one move away. It is allowed when
+//! - the turn from the incoming direction (or the initial heading, at the
+//!   start) is at most Amax;
+//! - its end node lies within Dmax of the reference route, the segment
+//!   between the scenario's snapped gates;
+//! - no point of it touches a static area;
+//! - no point of it touches a weather shape (grown by its margin) where that
+//!   weather is at the moment the point is flown;
+//! - at every instant of it, every other aircraft is at least the separation
+//!   limit away (closest point of approach on the segment).
+//!
+//! Its cost is `length + turn_weight * turn_deg + deviation_weight * length *
+//! deviation(end node)`, all in nmi-equivalents.
+
+use crate::airspace::{CellId, Grid, Traffic, Weather};
+use crate::geometry::{
+    Shape, TOUCH_EPS, Vec2, angle_between_deg, heading_vec, point_segment_distance, v2,
+};
+use crate::moves::{Moves, Neighborhood};
+use crate::scenario::{CostWeights, Limits, Scenario};
+use std::sync::Arc;
+
+/// Tolerance on the turn and deviation limits, so that a turn of exactly
+/// Amax computed in floating point is allowed.
+pub const LIMIT_EPS: f64 = 1e-9;
+
+/// Why a move was rejected.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Rule {
+    Amax,
+    Dmax,
+    Restricted,
+    Weather,
+    Separation,
+}
+
+impl Rule {
+    pub const ALL: [Rule; 5] = [
+        Rule::Amax,
+        Rule::Dmax,
+        Rule::Restricted,
+        Rule::Weather,
+        Rule::Separation,
+    ];
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Rule::Amax => "amax",
+            Rule::Dmax => "dmax",
+            Rule::Restricted => "restricted",
+            Rule::Weather => "weather",
+            Rule::Separation => "separation",
+        }
+    }
+}
+
+/// A fixed-size set of bits.
+#[derive(Clone, Debug, Default)]
+struct Bits(Vec<u64>);
+
+impl Bits {
+    fn new(n: usize) -> Bits {
+        Bits(vec![0; n.div_ceil(64)])
+    }
+    #[inline]
+    fn get(&self, i: usize) -> bool {
+        self.0[i >> 6] >> (i & 63) & 1 == 1
+    }
+    fn set(&mut self, i: usize) {
+        self.0[i >> 6] |= 1 << (i & 63);
+    }
+}
+
+/// Everything static about the obstacles, compiled once per scenario and
+/// neighbourhood: cells that are obstacle cells, and for continuous shapes
+/// the (cell, direction) moves that touch one.
+#[derive(Debug)]
+pub struct StaticObstacles {
+    restricted_cells: Bits,
+    weather_cells: Bits,
+    /// Bit `cell * D + dir`: the move touches a continuous static area.
+    restricted_moves: Option<Bits>,
+    /// Likewise for static weather (grown by its margin).
+    weather_moves: Option<Bits>,
+}
+
+impl StaticObstacles {
+    /// Compiles the static areas, and the weather that does not move.
+    pub fn compile<'a>(
+        grid: &Grid,
+        moves: &Moves,
+        areas: impl Iterator<Item = &'a Shape>,
+        static_weather: impl Iterator<Item = &'a Weather>,
+    ) -> StaticObstacles {
+        let n = grid.cell_count();
+        let mut restricted_cells = Bits::new(n);
+        let mut weather_cells = Bits::new(n);
+        let mut restricted_moves = None;
+        let mut weather_moves = None;
+        for shape in areas {
+            match shape {
+                Shape::Cells { cells, .. } => {
+                    for c in cells {
+                        restricted_cells.set(grid.id(c[0], c[1]) as usize);
+                    }
+                }
+                other => mark_moves(
+                    grid,
+                    moves,
+                    other,
+                    0.0,
+                    restricted_moves.get_or_insert_with(|| Bits::new(n * moves.len())),
+                ),
+            }
+        }
+        for w in static_weather {
+            match &w.shape {
+                Shape::Cells { cells, .. } if w.margin_nmi == 0.0 => {
+                    for c in cells {
+                        weather_cells.set(grid.id(c[0], c[1]) as usize);
+                    }
+                }
+                other => mark_moves(
+                    grid,
+                    moves,
+                    other,
+                    w.margin_nmi,
+                    weather_moves.get_or_insert_with(|| Bits::new(n * moves.len())),
+                ),
+            }
+        }
+        StaticObstacles {
+            restricted_cells,
+            weather_cells,
+            restricted_moves,
+            weather_moves,
+        }
+    }
+
+    /// Whether a cell is an obstacle cell of the restricted layer.
+    pub fn is_restricted_cell(&self, cell: CellId) -> bool {
+        self.restricted_cells.get(cell as usize)
+    }
+}
+
+/// Marks every move that passes within `margin` of `shape`.
+fn mark_moves(grid: &Grid, moves: &Moves, shape: &Shape, margin: f64, bits: &mut Bits) {
+    let reach = moves.moves.iter().map(|m| m.len).fold(0.0, f64::max) * grid.cell_nmi;
+    let b = shape.bbox().grown(margin + reach + grid.cell_nmi);
+    let s = grid.cell_nmi;
+    let c0 = (b.min.x / s).floor().max(0.0) as i64;
+    let r0 = (b.min.y / s).floor().max(0.0) as i64;
+    let c1 = ((b.max.x / s).ceil() as i64).min(grid.cols as i64 - 1);
+    let r1 = ((b.max.y / s).ceil() as i64).min(grid.rows as i64 - 1);
+    let d = moves.len();
+    for r in r0..=r1 {
+        for c in c0..=c1 {
+            let from = grid.id(c as u32, r as u32);
+            let a = grid.centre(from);
+            for (k, m) in moves.moves.iter().enumerate() {
+                let Some(to) = grid.checked_id(c + m.dx as i64, r + m.dy as i64) else {
+                    continue;
+                };
+                if shape.segment_distance(a, grid.centre(to)) <= margin + TOUCH_EPS {
+                    bits.set(from as usize * d + k);
+                }
+            }
+        }
+    }
+}
+
+/// Where something moves, the search keeps a time coordinate in its states:
+/// `slot = floor((t - t_lb(cell)) / step_s)`, clamped to `0..slots`, where
+/// `t_lb(cell)` is the earliest any route could arrive at the cell (the
+/// straight line from the start at full speed). Of all the arrivals at one
+/// (cell, heading, slot) only the cheapest is extended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TimeSlots {
+    pub step_s: f64,
+    pub slots: u32,
+}
+
+/// What a move costs, when it is allowed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MoveCost {
+    pub length_nmi: f64,
+    pub turn_deg: f64,
+    /// Deviation of the end node from the reference route, nmi.
+    pub deviation_nmi: f64,
+    /// The move's share of the route cost.
+    pub cost: f64,
+}
+
+/// The rules and cost of one planning query.
+#[derive(Clone, Debug)]
+pub struct Rules {
+    pub grid: Grid,
+    pub moves: Arc<Moves>,
+    obstacles: Arc<StaticObstacles>,
+    /// Weather that moves (static weather is compiled into the obstacles).
+    pub moving_weather: Arc<[Weather]>,
+    pub traffic: Arc<[Traffic]>,
+    pub limits: Limits,
+    pub cost: CostWeights,
+    pub speed_kt: f64,
+    /// Where this query starts: cell, time and the heading flown into it.
+    pub start: CellId,
+    pub t0: f64,
+    pub initial_heading_deg: Option<f64>,
+    pub goal: CellId,
+    /// The reference route, between the scenario's snapped gates.
+    pub reference: (Vec2, Vec2),
+    /// `Some` when anything moves, so that time matters.
+    pub time: Option<TimeSlots>,
+}
+
+impl Rules {
+    /// The rules of a scenario, with the forecast known at t = 0.
+    pub fn for_scenario(s: &Scenario) -> Rules {
+        Rules::with_forecast(s, &s.weather, &s.traffic, s.search.neighborhood)
+    }
+
+    /// The rules of a scenario with the given forecast and neighbourhood,
+    /// from the scenario's start gate at t = 0.
+    pub fn with_forecast(
+        s: &Scenario,
+        weather: &[Weather],
+        traffic: &[Traffic],
+        neighborhood: Neighborhood,
+    ) -> Rules {
+        let grid = s.grid;
+        let moves = Arc::new(Moves::new(neighborhood));
+        let obstacles = Arc::new(StaticObstacles::compile(
+            &grid,
+            &moves,
+            s.restricted.iter().map(|a| &a.shape),
+            weather.iter().filter(|w| !w.is_moving()),
+        ));
+        let moving_weather: Arc<[Weather]> =
+            weather.iter().filter(|w| w.is_moving()).cloned().collect();
+        let traffic: Arc<[Traffic]> = traffic.iter().cloned().collect();
+        let start = grid.cell_at(s.aircraft.start).expect("validated gate");
+        let goal = grid.cell_at(s.aircraft.goal).expect("validated gate");
+        let time = (!moving_weather.is_empty() || !traffic.is_empty()).then_some(TimeSlots {
+            step_s: s.search.time_step_s,
+            slots: s.search.time_slots,
+        });
+        Rules {
+            grid,
+            moves,
+            obstacles,
+            moving_weather,
+            traffic,
+            limits: s.limits,
+            cost: s.cost,
+            speed_kt: s.aircraft.speed_kt,
+            start,
+            t0: 0.0,
+            initial_heading_deg: s.aircraft.initial_heading_deg,
+            goal,
+            reference: (grid.centre(start), grid.centre(goal)),
+            time,
+        }
+    }
+
+    pub fn static_obstacles(&self) -> &StaticObstacles {
+        &self.obstacles
+    }
+
+    /// Whether the heading flown into a cell matters to any rule or cost
+    /// after the first move. When it does not, the search drops it.
+    pub fn heading_matters(&self) -> bool {
+        self.limits.amax_deg < 180.0 - LIMIT_EPS || self.cost.turn_weight > 0.0
+    }
+
+    /// nmi per second.
+    pub fn speed_nmi_s(&self) -> f64 {
+        self.speed_kt / 3600.0
+    }
+
+    /// Distance of a cell centre from the reference route, nmi.
+    #[inline]
+    pub fn deviation(&self, cell: CellId) -> f64 {
+        point_segment_distance(self.grid.centre(cell), self.reference.0, self.reference.1)
+    }
+
+    /// The straight-line distance from a cell to the goal: H(n).
+    #[inline]
+    pub fn heuristic(&self, cell: CellId) -> f64 {
+        (self.grid.centre(cell) - self.grid.centre(self.goal)).norm()
+    }
+
+    /// The earliest any route could reach a cell: `t_lb` of [`TimeSlots`].
+    #[inline]
+    pub fn earliest_arrival(&self, cell: CellId) -> f64 {
+        self.t0
+            + (self.grid.centre(cell) - self.grid.centre(self.start)).norm() / self.speed_nmi_s()
+    }
+
+    /// The turn in degrees for move `dir` after move `incoming`, or after the
+    /// initial heading when `incoming` is `None` (0 without one).
+    #[inline]
+    pub fn turn(&self, incoming: Option<usize>, dir: usize) -> f64 {
+        match incoming {
+            Some(a) => self.moves.turn(a, dir),
+            None => match self.initial_heading_deg {
+                Some(h) => {
+                    let m = &self.moves.moves[dir];
+                    angle_between_deg(heading_vec(h), v2(m.dx as f64, m.dy as f64))
+                }
+                None => 0.0,
+            },
+        }
+    }
+
+    /// The cell one move `dir` from `cell`, if inside the grid.
+    #[inline]
+    pub fn target(&self, cell: CellId, dir: usize) -> Option<CellId> {
+        let (c, r) = self.grid.col_row(cell);
+        let m = &self.moves.moves[dir];
+        self.grid
+            .checked_id(c as i64 + m.dx as i64, r as i64 + m.dy as i64)
+    }
+
+    /// Judges the move `dir` from `cell`, flown into with `incoming` (`None`
+    /// at the start) and left at time `t`. `to` must be `target(cell, dir)`.
+    /// Returns the move's cost, or the first rule it breaks, in the order
+    /// Amax, Dmax, restricted, weather, separation.
+    pub fn check(
+        &self,
+        cell: CellId,
+        incoming: Option<usize>,
+        dir: usize,
+        to: CellId,
+        t: f64,
+    ) -> Result<MoveCost, Rule> {
+        // Where the heading does not matter every turn is free and costs
+        // nothing (and the search does not know the incoming heading).
+        let turn_deg = if self.heading_matters() {
+            self.turn(incoming, dir)
+        } else {
+            0.0
+        };
+        if turn_deg > self.limits.amax_deg + LIMIT_EPS {
+            return Err(Rule::Amax);
+        }
+        let deviation_nmi = self.deviation(to);
+        if let Some(dmax) = self.limits.dmax_nmi
+            && deviation_nmi > dmax + LIMIT_EPS
+        {
+            return Err(Rule::Dmax);
+        }
+        let m = &self.moves.moves[dir];
+        let d = self.moves.len();
+        let ob = &*self.obstacles;
+        let (c, r) = self.grid.col_row(cell);
+        let footprint = || {
+            m.footprint.iter().map(move |&(fx, fy)| {
+                self.grid
+                    .checked_id(c as i64 + fx as i64, r as i64 + fy as i64)
+                    .expect("a footprint lies between the move's ends") as usize
+            })
+        };
+        let move_bit = cell as usize * d + dir;
+        if footprint().any(|f| ob.restricted_cells.get(f))
+            || ob
+                .restricted_moves
+                .as_ref()
+                .is_some_and(|b| b.get(move_bit))
+        {
+            return Err(Rule::Restricted);
+        }
+        if footprint().any(|f| ob.weather_cells.get(f))
+            || ob.weather_moves.as_ref().is_some_and(|b| b.get(move_bit))
+        {
+            return Err(Rule::Weather);
+        }
+        let length_nmi = m.len * self.grid.cell_nmi;
+        if self.time.is_some() {
+            let a = self.grid.centre(cell);
+            let b = self.grid.centre(to);
+            let tb = t + length_nmi / self.speed_nmi_s();
+            if self
+                .moving_weather
+                .iter()
+                .any(|w| w.clearance(a, t, b, tb) <= TOUCH_EPS)
+            {
+                return Err(Rule::Weather);
+            }
+            let sep = self.limits.separation_nmi;
+            if self.traffic.iter().any(|x| {
+                x.closest_approach(a, t, b, tb)
+                    .is_some_and(|(dist, _)| dist < sep)
+            }) {
+                return Err(Rule::Separation);
+            }
+        }
+        let cost = length_nmi
+            + self.cost.turn_weight * turn_deg
+            + self.cost.deviation_weight * length_nmi * deviation_nmi;
+        Ok(MoveCost {
+            length_nmi,
+            turn_deg,
+            deviation_nmi,
+            cost,
+        })
+    }
+
+    /// The cost terms of a route given by its cells (consecutive cells one
+    /// move apart), without checking the rules.
+    pub fn terms(&self, cells: &[CellId]) -> Terms {
+        let mut t = Terms::default();
+        let mut incoming = None;
+        for w in cells.windows(2) {
+            let a = self.grid.centre(w[0]);
+            let b = self.grid.centre(w[1]);
+            let (ca, ra) = self.grid.col_row(w[0]);
+            let (cb, rb) = self.grid.col_row(w[1]);
+            let dir = self
+                .moves
+                .index_of(cb as i32 - ca as i32, rb as i32 - ra as i32)
+                .expect("consecutive route cells are one move apart");
+            let len = (b - a).norm();
+            let turn = self.turn(incoming, dir);
+            t.distance_nmi += len;
+            t.turn_deg += turn;
+            t.deviation += len * self.deviation(w[1]);
+            incoming = Some(dir);
+        }
+        t.turn_cost = self.cost.turn_weight * t.turn_deg;
+        t.deviation_cost = self.cost.deviation_weight * t.deviation;
+        t.total = t.distance_nmi + t.turn_cost + t.deviation_cost;
+        t
+    }
+}
+
+/// The terms of the cost of a route: F = G + A + D at the goal (H = 0).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Terms {
+    /// G: distance flown, nmi.
+    pub distance_nmi: f64,
+    /// Sum of the turn angles, degrees.
+    pub turn_deg: f64,
+    /// A: `turn_weight * turn_deg`.
+    pub turn_cost: f64,
+    /// Sum over moves of length * deviation of the end node, nmi^2.
+    pub deviation: f64,
+    /// D: `deviation_weight * deviation`.
+    pub deviation_cost: f64,
+    /// G + A + D.
+    pub total: f64,
+}

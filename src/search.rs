@@ -1,0 +1,515 @@
+//! The A* search, as a stepper: [`Search::step`] expands one state and
+//! reports what happened to each of its moves; a one-shot plan is the
+//! stepper run to the end ([`Search::run`]).
+//!
+//! # State space
+//! A state is `(cell, heading, slot)`:
+//! - `cell`, the node (a cell centre);
+//! - `heading`, the direction of the move that reached it, one of the
+//!   neighbourhood's D directions, kept because Amax and the turn cost
+//!   depend on it. When neither does (Amax = 180 and no turn weight) it is
+//!   dropped (one heading);
+//! - `slot`, a time coordinate kept only where weather moves or there is
+//!   traffic (see [`crate::rules::TimeSlots`]): the arrival time measured
+//!   from the earliest possible arrival at the cell, in slots of
+//!   `time_step_s`, the last slot holding every later arrival.
+//!
+//! Each state keeps one label, the cheapest arrival (cost, then time) found;
+//! the label carries its exact time, and every rule is checked with exact
+//! times, so no route that is returned breaks a rule. The start is a state
+//! of its own (it has no incoming heading). The first goal state taken from
+//! the open list ends the search: with H the straight-line distance to the
+//! goal (admissible and consistent, since every move costs at least its
+//! length), its cost is the least of all routes in this state space. Where
+//! time is kept, routes that meet a state with a dearer label than the one
+//! kept there are not extended, which is the price of a finite state space.
+//!
+//! # Storage
+//! States live in one flat array indexed by `(cell * D + heading) * slots +
+//! slot`, 16 bytes each (cost, parent, generation stamp), plus the label
+//! times where time is kept. The arrays are allocated zeroed (the pages are
+//! only touched when used) and reused between queries: a generation counter
+//! marks which entries belong to the current query, so a new query clears
+//! nothing.
+
+use crate::airspace::CellId;
+use crate::rules::{Rule, Rules};
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+
+/// An index into the state array, or [`START`].
+pub type StateId = u32;
+
+/// The start state, which is not in the array.
+pub const START: StateId = u32::MAX - 1;
+const NONE: StateId = u32::MAX;
+
+/// The most states one search may hold (4 GiB of state records).
+pub const MAX_STATES: usize = 1 << 28;
+
+#[derive(Clone, Copy, Default, bytemuck::Zeroable)]
+#[repr(C)]
+struct Rec {
+    g: f64,
+    parent: StateId,
+    /// `generation << 1 | closed`; a generation other than the current one
+    /// means "not reached in this query".
+    stamp: u32,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    f: f64,
+    g: f64,
+    state: StateId,
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, o: &Self) -> bool {
+        self.cmp(o) == Ordering::Equal
+    }
+}
+impl Eq for Entry {}
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Entry {
+    /// The heap is a max-heap: the greatest entry is the one with the least
+    /// f, then the greatest g (deepest first among equals), then the least
+    /// state index (so that the order is fully deterministic).
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.f.total_cmp(&self.f)
+            .then(self.g.total_cmp(&o.g))
+            .then(o.state.cmp(&self.state))
+    }
+}
+
+/// What happened to one move of an expanded state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Outcome {
+    /// A state reached for the first time in this query, now open.
+    Opened(StateId),
+    /// An open state given a cheaper label.
+    Improved(StateId),
+    /// A state whose label is as cheap or cheaper already.
+    NotBetter(StateId),
+    /// A state already expanded.
+    Closed(StateId),
+    /// The move breaks a rule.
+    Rejected(Rule),
+}
+
+/// One move considered from the expanded state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Successor {
+    pub dir: u8,
+    pub to: CellId,
+    pub outcome: Outcome,
+}
+
+/// One expansion: the state, its label, and what became of each move.
+#[derive(Clone, Debug, Default)]
+pub struct Expansion {
+    pub state: StateId,
+    pub cell: CellId,
+    /// G + A + D so far.
+    pub g: f64,
+    /// H: straight-line distance to the goal.
+    pub h: f64,
+    pub t: f64,
+    pub successors: Vec<Successor>,
+}
+
+/// What one call of [`Search::step`] did.
+#[derive(Debug)]
+pub enum Step<'a> {
+    /// A state was expanded.
+    Expanded(&'a Expansion),
+    /// The goal was taken from the open list: the route is ready.
+    Found,
+    /// The open list is empty: there is no route.
+    Exhausted,
+}
+
+/// Counts for one query.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    pub expanded: u64,
+    /// Labels put on the open list (opened or improved).
+    pub pushed: u64,
+    /// Moves rejected, by rule, in the order of [`Rule::ALL`].
+    pub rejected: [u64; 5],
+    /// The most entries the open list held.
+    pub max_open: usize,
+}
+
+impl Stats {
+    pub fn rejected_by(&self, rule: Rule) -> u64 {
+        self.rejected[rule as usize]
+    }
+}
+
+/// A route found: its cells and the times it reaches them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Route {
+    pub cells: Vec<CellId>,
+    /// Seconds, the same length as `cells`.
+    pub times: Vec<f64>,
+    /// The cost the search gave it (G + A + D at the goal).
+    pub cost: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Status {
+    NotStarted,
+    Running,
+    Found(StateId),
+    Exhausted,
+}
+
+/// The search could not be set up.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SetupError {
+    TooManyStates { states: usize, max: usize },
+}
+
+impl std::fmt::Display for SetupError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SetupError::TooManyStates { states, max } => write!(
+                f,
+                "the state space has {states} states, more than the {max} a search may hold: use fewer move directions, fewer time slots or a coarser grid"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for SetupError {}
+
+/// An A* search, stepped one expansion at a time, with buffers that are
+/// reused by [`Search::reset`].
+pub struct Search {
+    rules: Rules,
+    /// Use H = 0 (Dijkstra's algorithm) instead of the straight line.
+    dijkstra: bool,
+    headings: usize,
+    slots: usize,
+    recs: Vec<Rec>,
+    times: Vec<f64>,
+    heap: BinaryHeap<Entry>,
+    generation: u32,
+    status: Status,
+    stats: Stats,
+    last: Expansion,
+}
+
+impl Search {
+    /// A search for the query `rules`; `dijkstra` sets H = 0.
+    pub fn new(rules: Rules, dijkstra: bool) -> Result<Search, SetupError> {
+        let mut s = Search {
+            rules: rules.clone(),
+            dijkstra,
+            headings: 0,
+            slots: 0,
+            recs: Vec::new(),
+            times: Vec::new(),
+            heap: BinaryHeap::new(),
+            generation: 0,
+            status: Status::NotStarted,
+            stats: Stats::default(),
+            last: Expansion::default(),
+        };
+        s.reset(rules)?;
+        Ok(s)
+    }
+
+    /// Starts a new query, keeping the buffers when they are big enough.
+    pub fn reset(&mut self, rules: Rules) -> Result<(), SetupError> {
+        let headings = if rules.heading_matters() {
+            rules.moves.len()
+        } else {
+            1
+        };
+        let slots = rules.time.map_or(1, |t| t.slots as usize);
+        let states = rules.grid.cell_count() * headings * slots;
+        if states > MAX_STATES {
+            return Err(SetupError::TooManyStates {
+                states,
+                max: MAX_STATES,
+            });
+        }
+        let timed = rules.time.is_some();
+        self.rules = rules;
+        self.headings = headings;
+        self.slots = slots;
+        if self.recs.len() < states {
+            self.recs = bytemuck::zeroed_vec(states);
+            self.generation = 0;
+        }
+        if timed && self.times.len() < states {
+            self.times = vec![0.0; states];
+        }
+        self.generation += 1;
+        if self.generation >= (1 << 31) {
+            self.recs.iter_mut().for_each(|r| *r = Rec::default());
+            self.generation = 1;
+        }
+        self.heap.clear();
+        self.status = Status::NotStarted;
+        self.stats = Stats::default();
+        Ok(())
+    }
+
+    pub fn rules(&self) -> &Rules {
+        &self.rules
+    }
+
+    pub fn stats(&self) -> &Stats {
+        &self.stats
+    }
+
+    pub fn is_dijkstra(&self) -> bool {
+        self.dijkstra
+    }
+
+    /// Whether the search has ended (found the goal or run out of states).
+    pub fn is_done(&self) -> bool {
+        matches!(self.status, Status::Found(_) | Status::Exhausted)
+    }
+
+    /// The last expansion reported by [`Search::step`].
+    pub fn last_expansion(&self) -> &Expansion {
+        &self.last
+    }
+
+    /// Number of entries on the open list (stale ones included).
+    pub fn open_len(&self) -> usize {
+        self.heap.len()
+    }
+
+    /// The states on the open list (stale entries skipped), for display.
+    pub fn open_states(&self) -> impl Iterator<Item = StateId> + '_ {
+        self.heap
+            .iter()
+            .filter(|e| {
+                let r = &self.recs[e.state as usize];
+                r.stamp >> 1 == self.generation && r.stamp & 1 == 0 && r.g == e.g
+            })
+            .map(|e| e.state)
+    }
+
+    /// `(cell, heading, slot)` of a state; the start is its cell with no
+    /// heading. The heading is `None` where the search drops headings.
+    pub fn decode(&self, state: StateId) -> (CellId, Option<usize>, usize) {
+        if state == START {
+            return (self.rules.start, None, 0);
+        }
+        let s = state as usize;
+        let slot = s % self.slots;
+        let hd = (s / self.slots) % self.headings;
+        let cell = (s / self.slots / self.headings) as CellId;
+        (cell, (self.headings > 1).then_some(hd), slot)
+    }
+
+    fn encode(&self, cell: CellId, heading: usize, slot: usize) -> StateId {
+        ((cell as usize * self.headings + heading) * self.slots + slot) as StateId
+    }
+
+    /// Whether a state has been reached in this query, and if so whether it
+    /// was expanded and its cost.
+    pub fn label(&self, state: StateId) -> Option<(f64, bool)> {
+        if state == START {
+            return (self.status != Status::NotStarted).then_some((0.0, true));
+        }
+        let r = &self.recs[state as usize];
+        (r.stamp >> 1 == self.generation).then_some((r.g, r.stamp & 1 == 1))
+    }
+
+    /// Every state reached in this query, with its cost and whether it was
+    /// expanded (a scan of the whole array: for display, not for speed).
+    pub fn reached(&self) -> impl Iterator<Item = (StateId, f64, bool)> + '_ {
+        let states = self.rules.grid.cell_count() * self.headings * self.slots;
+        self.recs[..states]
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.stamp >> 1 == self.generation)
+            .map(|(i, r)| (i as StateId, r.g, r.stamp & 1 == 1))
+    }
+
+    fn time_of(&self, state: StateId) -> f64 {
+        if state == START {
+            self.rules.t0
+        } else if self.rules.time.is_some() {
+            self.times[state as usize]
+        } else {
+            f64::NAN
+        }
+    }
+
+    fn h(&self, cell: CellId) -> f64 {
+        if self.dijkstra {
+            0.0
+        } else {
+            self.rules.heuristic(cell)
+        }
+    }
+
+    /// Advances the search by one expansion.
+    pub fn step(&mut self) -> Step<'_> {
+        match self.status {
+            Status::Found(_) => return Step::Found,
+            Status::Exhausted => return Step::Exhausted,
+            Status::NotStarted => {
+                self.status = Status::Running;
+                let start = self.rules.start;
+                if start == self.rules.goal {
+                    self.status = Status::Found(START);
+                    return Step::Found;
+                }
+                self.expand(START, start, None, 0.0, self.rules.t0);
+                return Step::Expanded(&self.last);
+            }
+            Status::Running => {}
+        }
+        while let Some(e) = self.heap.pop() {
+            let r = self.recs[e.state as usize];
+            if r.stamp & 1 == 1 || r.g != e.g {
+                continue; // expanded already, or a stale entry
+            }
+            let (cell, heading, _) = self.decode(e.state);
+            if cell == self.rules.goal {
+                self.status = Status::Found(e.state);
+                return Step::Found;
+            }
+            self.recs[e.state as usize].stamp |= 1;
+            let t = self.time_of(e.state);
+            self.expand(e.state, cell, heading, r.g, t);
+            return Step::Expanded(&self.last);
+        }
+        self.status = Status::Exhausted;
+        Step::Exhausted
+    }
+
+    fn expand(&mut self, state: StateId, cell: CellId, heading: Option<usize>, g: f64, t: f64) {
+        self.stats.expanded += 1;
+        self.last.state = state;
+        self.last.cell = cell;
+        self.last.g = g;
+        self.last.h = self.h(cell);
+        self.last.t = t;
+        self.last.successors.clear();
+        // Where headings are dropped, the start has no heading either and
+        // every move is free to take; the initial heading still limits the
+        // first move, which the rules check with `incoming = None`.
+        let incoming = if state == START { None } else { heading };
+        let timed = self.rules.time;
+        let speed = self.rules.speed_nmi_s();
+        for dir in 0..self.rules.moves.len() {
+            let Some(to) = self.rules.target(cell, dir) else {
+                continue;
+            };
+            let outcome = match self.rules.check(cell, incoming, dir, to, t) {
+                Err(rule) => {
+                    self.stats.rejected[rule as usize] += 1;
+                    Outcome::Rejected(rule)
+                }
+                Ok(m) => {
+                    let g2 = g + m.cost;
+                    let heading2 = if self.headings > 1 { dir } else { 0 };
+                    let (t2, slot) = match timed {
+                        Some(ts) => {
+                            let t2 = t + m.length_nmi / speed;
+                            let rel = (t2 - self.rules.earliest_arrival(to)) / ts.step_s;
+                            let slot = (rel.max(0.0) as usize).min(ts.slots as usize - 1);
+                            (t2, slot)
+                        }
+                        None => (f64::NAN, 0),
+                    };
+                    let id = self.encode(to, heading2, slot);
+                    let gen2 = self.generation << 1;
+                    let r = &mut self.recs[id as usize];
+                    let fresh = r.stamp >> 1 != self.generation;
+                    let better = fresh
+                        || (r.stamp & 1 == 0
+                            && (g2 < r.g
+                                || (g2 == r.g && timed.is_some() && t2 < self.times[id as usize])));
+                    if !fresh && r.stamp & 1 == 1 {
+                        Outcome::Closed(id)
+                    } else if better {
+                        *r = Rec {
+                            g: g2,
+                            parent: state,
+                            stamp: gen2,
+                        };
+                        if timed.is_some() {
+                            self.times[id as usize] = t2;
+                        }
+                        let f = g2 + self.h(to);
+                        self.heap.push(Entry {
+                            f,
+                            g: g2,
+                            state: id,
+                        });
+                        self.stats.pushed += 1;
+                        if fresh {
+                            Outcome::Opened(id)
+                        } else {
+                            Outcome::Improved(id)
+                        }
+                    } else {
+                        Outcome::NotBetter(id)
+                    }
+                }
+            };
+            self.last.successors.push(Successor {
+                dir: dir as u8,
+                to,
+                outcome,
+            });
+        }
+        self.stats.max_open = self.stats.max_open.max(self.heap.len());
+    }
+
+    /// Runs the search to the end: the route, if there is one.
+    pub fn run(&mut self) -> Option<Route> {
+        while let Step::Expanded(_) = self.step() {}
+        self.route()
+    }
+
+    /// The route found, once the search has found the goal.
+    pub fn route(&self) -> Option<Route> {
+        match self.status {
+            Status::Found(goal) => Some(self.route_to(goal)),
+            _ => None,
+        }
+    }
+
+    /// The best known route from the start to a reached state.
+    pub fn route_to(&self, state: StateId) -> Route {
+        let mut ids = vec![state];
+        let mut s = state;
+        while s != START {
+            s = self.recs[s as usize].parent;
+            debug_assert_ne!(s, NONE);
+            ids.push(s);
+        }
+        ids.reverse();
+        let cells: Vec<CellId> = ids.iter().map(|&s| self.decode(s).0).collect();
+        let times = if self.rules.time.is_some() {
+            ids.iter().map(|&s| self.time_of(s)).collect()
+        } else {
+            let v = self.rules.speed_nmi_s();
+            let mut t = self.rules.t0;
+            let mut out = vec![t];
+            for w in cells.windows(2) {
+                t += (self.rules.grid.centre(w[1]) - self.rules.grid.centre(w[0])).norm() / v;
+                out.push(t);
+            }
+            out
+        };
+        let cost = self.label(state).map_or(0.0, |l| l.0);
+        Route { cells, times, cost }
+    }
+}
