@@ -1,4 +1,5 @@
-//! The command line: `plan`, `fly` and `random`.
+//! The command line: the TUI (the default), `plan`, `fly`, `random` and
+//! `render`.
 //!
 //! Exit codes: 0 success, 2 bad input or usage, 3 no route.
 
@@ -9,7 +10,7 @@ use crate::rules::Rules;
 use crate::scenario::Scenario;
 use crate::simulation::fly;
 use clap::{Parser, Subcommand, ValueEnum};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser, Debug)]
@@ -18,13 +19,49 @@ use std::process::ExitCode;
     version,
     about = "Safe, fuel-efficient routes for a civil airplane: constrained A* (Xie and Zhong) over a gridded airspace"
 )]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
+    /// With no command: the terminal UI.
+    #[command(flatten)]
+    pub tui: TuiArgs,
+}
+
+/// What the terminal UI opens.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct TuiArgs {
+    /// A scenario file; without one, the paper's case 1 (embedded).
+    pub file: Option<PathBuf>,
+    /// Open a random scenario from this seed instead.
+    #[arg(long, conflicts_with = "file")]
+    pub random: Option<u64>,
+    /// Draw with ASCII only, for terminals without Unicode.
+    #[arg(long)]
+    pub ascii: bool,
+    /// Where `w` saves the scenario (default: beside the file, or
+    /// skyroute-scenario.toml).
+    #[arg(long)]
+    pub save: Option<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Open the terminal UI (also what `skyroute` or `skyroute FILE` does).
+    Tui(TuiArgs),
+    /// Draw one frame of the UI, after replaying keys, to stdout as text.
+    Render {
+        file: PathBuf,
+        /// Terminal size, columns x rows.
+        #[arg(long, default_value = "80x24")]
+        size: String,
+        /// Keys to replay first: characters, and <Enter>, <Esc>, <Space>,
+        /// <Left>, <Right>, <Up>, <Down>, <C-c>.
+        #[arg(long, default_value = "")]
+        keys: String,
+        #[arg(long)]
+        ascii: bool,
+    },
     /// Plan a route with the forecast known at t = 0.
     Plan {
         /// The scenario file (TOML).
@@ -93,7 +130,7 @@ fn usage_error(msg: String) -> ExitCode {
     ExitCode::from(2)
 }
 
-fn load(file: &PathBuf) -> Result<Scenario, ExitCode> {
+fn load(file: &Path) -> Result<Scenario, ExitCode> {
     Scenario::load(file).map_err(|e| {
         eprintln!("skyroute: {e}");
         ExitCode::from(2)
@@ -142,9 +179,102 @@ fn apply_overrides(
     Ok(())
 }
 
+fn parse_size(s: &str) -> Result<(u16, u16), String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("--size: expected COLUMNSxROWS such as 80x24, found `{s}`"))?;
+    let n = |x: &str| {
+        x.trim()
+            .parse::<u16>()
+            .map_err(|_| format!("--size: expected COLUMNSxROWS such as 80x24, found `{s}`"))
+    };
+    Ok((n(w)?, n(h)?))
+}
+
+/// The scenario the TUI opens, loaded before the terminal is touched.
+fn tui_scenario(args: &TuiArgs) -> Result<(Scenario, Option<PathBuf>), ExitCode> {
+    if let Some(seed) = args.random {
+        let spec = RandomSpec {
+            seed,
+            ..RandomSpec::default()
+        };
+        return random_scenario(&spec)
+            .map(|s| (s, None))
+            .ok_or_else(|| usage_error(format!("no random scenario for seed {seed}")));
+    }
+    match &args.file {
+        Some(f) => load(f).map(|s| (s, Some(f.clone()))),
+        None => Ok((
+            Scenario::from_toml("case1.toml (embedded)", crate::scenario::CASE1_TOML)
+                .expect("the embedded case 1 is valid"),
+            None,
+        )),
+    }
+}
+
+fn run_tui(args: TuiArgs) -> ExitCode {
+    use crate::ui::{app::App, render::Look, theme::ColorMode};
+    let (scenario, source) = match tui_scenario(&args) {
+        Ok(x) => x,
+        Err(code) => return code,
+    };
+    let mut app = match App::new(scenario, source) {
+        Ok(a) => a,
+        Err(e) => return usage_error(e),
+    };
+    if let Some(p) = args.save {
+        app.save_path = p;
+    }
+    let look = Look {
+        ascii: args.ascii,
+        color: ColorMode::detect(),
+    };
+    match crate::ui::run(app, look) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("skyroute: terminal: {e}");
+            ExitCode::from(1)
+        }
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> ExitCode {
-    match cli.command {
+    let Some(command) = cli.command else {
+        return run_tui(cli.tui);
+    };
+    match command {
+        Command::Tui(args) => run_tui(args),
+        Command::Render {
+            file,
+            size,
+            keys,
+            ascii,
+        } => {
+            use crate::ui::{app::App, keymap::parse_keys, render::Look, theme::ColorMode};
+            let (w, h) = match parse_size(&size) {
+                Ok(x) => x,
+                Err(e) => return usage_error(e),
+            };
+            let keys = match parse_keys(&keys) {
+                Ok(k) => k,
+                Err(e) => return usage_error(e),
+            };
+            let s = match load(&file) {
+                Ok(s) => s,
+                Err(code) => return code,
+            };
+            let app = match App::new(s, Some(file)) {
+                Ok(a) => a,
+                Err(e) => return usage_error(e),
+            };
+            let look = Look {
+                ascii,
+                color: ColorMode::None,
+            };
+            print!("{}", crate::ui::render_frame(app, &keys, look, w, h));
+            ExitCode::SUCCESS
+        }
         Command::Plan {
             file,
             amax,

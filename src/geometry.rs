@@ -247,6 +247,25 @@ impl Shape {
         }
     }
 
+    /// Whether the shape has a point in the closed rectangle `r`.
+    pub fn meets_rect(&self, r: &Rect) -> bool {
+        if !self.bbox().intersects(r) {
+            return false;
+        }
+        match self {
+            Shape::Rect(x) => x.intersects(r),
+            Shape::Circle { center, radius } => r.point_distance(*center) <= *radius,
+            Shape::Polygon(pts) => {
+                let c = r.corners();
+                (0..4).any(|i| self.segment_distance(c[i], c[(i + 1) % 4]) <= 0.0)
+                    || r.contains(pts[0])
+            }
+            Shape::Cells { cells, cell_nmi } => cells
+                .iter()
+                .any(|c| cell_rect(c[0], c[1], *cell_nmi).intersects(r)),
+        }
+    }
+
     /// Distance from a point to the shape (0 inside or on the boundary).
     pub fn point_distance(&self, p: Vec2) -> f64 {
         self.segment_distance(p, p)

@@ -35,22 +35,34 @@ impl Plan {
     }
 }
 
+impl Plan {
+    /// The plan a search that has ended holds; `elapsed` is how long it took.
+    pub fn of_search(search: &Search, elapsed: Duration) -> Plan {
+        let route = search.route();
+        let rules = search.rules();
+        Plan {
+            terms: route.as_ref().map(|r| rules.terms(&r.cells)),
+            min_separation: route.as_ref().and_then(|r| min_separation(rules, r)),
+            route,
+            stats: *search.stats(),
+            elapsed,
+        }
+    }
+
+    /// Flight time of the route, seconds.
+    pub fn flight_time_s(&self) -> Option<f64> {
+        self.route
+            .as_ref()
+            .map(|r| r.times.last().copied().unwrap_or(0.0) - r.times[0])
+    }
+}
+
 /// Plans the query `rules` with a reusable search (its buffers are kept).
 pub fn plan_with(search: &mut Search, rules: Rules) -> Result<Plan, SetupError> {
     let t = Instant::now();
     search.reset(rules)?;
-    let route = search.run();
-    let elapsed = t.elapsed();
-    let rules = search.rules();
-    let terms = route.as_ref().map(|r| rules.terms(&r.cells));
-    let min_separation = route.as_ref().and_then(|r| min_separation(rules, r));
-    Ok(Plan {
-        route,
-        terms,
-        min_separation,
-        stats: *search.stats(),
-        elapsed,
-    })
+    search.run();
+    Ok(Plan::of_search(search, t.elapsed()))
 }
 
 /// Plans the query `rules`; `dijkstra` sets H = 0.

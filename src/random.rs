@@ -87,8 +87,8 @@ fn draw_scenario(spec: &RandomSpec, draw: u64) -> Scenario {
                 let hw = round(size * aspect / 2.0).max(0.5);
                 let hh = round(size / aspect / 2.0).max(0.5);
                 Shape::Rect(Rect {
-                    min: c - v2(hw, hh),
-                    max: c + v2(hw, hh),
+                    min: v2(round(c.x - hw), round(c.y - hh)),
+                    max: v2(round(c.x + hw), round(c.y + hh)),
                 })
             }
             1 => Shape::Circle {
@@ -101,7 +101,8 @@ fn draw_scenario(spec: &RandomSpec, draw: u64) -> Scenario {
                     (0..3)
                         .map(|k| {
                             let a = a0 + k as f64 * std::f64::consts::TAU / 3.0;
-                            c + v2(round(size * a.cos()), round(size * a.sin()))
+                            let p = c + v2(size * a.cos(), size * a.sin());
+                            v2(round(p.x), round(p.y))
                         })
                         .collect(),
                 )

@@ -127,67 +127,61 @@ impl Scenario {
 
     /// Validates scenario text; `file` names it in errors.
     pub fn from_bytes(file: &str, bytes: &[u8]) -> Result<Scenario, LoadError> {
-        let text = match std::str::from_utf8(bytes) {
-            Ok(t) => t,
+        match std::str::from_utf8(bytes) {
+            Ok(text) => Scenario::from_toml(file, text),
             Err(e) => {
                 let good = &bytes[..e.valid_up_to()];
-                let text = String::from_utf8_lossy(good);
-                let (line, column) = line_col(&text, good.len());
-                return Err(LoadError {
+                // The prefix is valid UTF-8 by construction.
+                let (line, column) = line_col(&String::from_utf8_lossy(good), good.len());
+                Err(LoadError {
                     file: file.to_string(),
                     line,
                     column,
                     field: None,
-                    message: "the file is not valid UTF-8 text".into(),
-                });
+                    message: format!(
+                        "expected UTF-8 text, found the byte 0x{:02X}, which is not",
+                        bytes[e.valid_up_to()]
+                    ),
+                })
             }
-        };
-        Scenario::from_toml(file, text)
+        }
     }
 
     /// Validates scenario text; `file` names it in errors.
     pub fn from_toml(file: &str, text: &str) -> Result<Scenario, LoadError> {
-        let raw: FileScenario = toml::from_str(text).map_err(|e| {
-            let offset = e.span().map(|s| s.start).unwrap_or(0);
-            let (line, column) = line_col(text, offset);
-            let field = text
-                .parse::<toml_edit::Document<String>>()
-                .ok()
-                .and_then(|doc| path_at(doc.as_table(), offset))
-                .filter(|p| !p.is_empty());
-            LoadError {
-                file: file.to_string(),
-                line,
-                column,
-                field,
-                message: e.message().trim().to_string(),
-            }
-        })?;
-        Scenario::from_file(raw).map_err(|inv| {
-            let doc = text.parse::<toml_edit::Document<String>>().ok();
-            let offset = doc.as_ref().map_or(0, |d| {
-                let (key, value) = span_of(d.as_table(), &inv.path);
-                match (inv.offset_in_value, value) {
-                    (Some(off), Some(v)) => v + off,
-                    _ => key.or(value).unwrap_or(0),
-                }
-            });
-            let (line, column) = line_col(text, offset);
-            LoadError {
-                file: file.to_string(),
-                line,
-                column,
-                field: Some(format_path(&inv.path)),
-                message: inv.message,
-            }
-        })
+        let raw: FileScenario = toml::from_str(text).map_err(|e| serde_error(file, text, &e))?;
+        Scenario::from_file(raw).map_err(|inv| invalid_error(file, text, inv))
     }
 
     /// The scenario as TOML that [`Scenario::from_toml`] reads back to an
     /// equal scenario.
     pub fn to_toml(&self) -> String {
         let f = FileScenario::from(self);
-        toml::to_string_pretty(&f).expect("a scenario always serialises")
+        let text = toml::to_string(&f).expect("a scenario always serialises");
+        // Write shapes, points and update lists inline, as people write them.
+        let mut doc: toml_edit::DocumentMut = text.parse().expect("toml writes valid TOML");
+        for key in ["restricted", "weather", "traffic"] {
+            if let Some(tables) = doc.get_mut(key).and_then(|i| i.as_array_of_tables_mut()) {
+                tables.iter_mut().for_each(inline_subtables);
+            }
+        }
+        if let Some(updates) = doc
+            .get_mut("update")
+            .and_then(|i| i.as_array_of_tables_mut())
+        {
+            for u in updates.iter_mut() {
+                for key in ["weather", "traffic"] {
+                    if let Some(item) = u.get_mut(key) {
+                        let list = std::mem::take(item);
+                        *item = match list.into_array_of_tables() {
+                            Ok(a) => toml_edit::value(inline_array(a)),
+                            Err(other) => other,
+                        };
+                    }
+                }
+            }
+        }
+        doc.to_string()
     }
 }
 
@@ -228,6 +222,8 @@ enum Seg {
     Index(usize),
 }
 
+/// A path as messages write it, `restricted[2].circle.radius_nmi`; a key
+/// that is not a bare TOML key is quoted.
 fn format_path(path: &[Seg]) -> String {
     let mut s = String::new();
     for seg in path {
@@ -236,7 +232,14 @@ fn format_path(path: &[Seg]) -> String {
                 if !s.is_empty() {
                     s.push('.');
                 }
-                s.push_str(k);
+                let bare = !k.is_empty()
+                    && k.chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+                if bare {
+                    s.push_str(k);
+                } else {
+                    s.push_str(&format!("{k:?}"));
+                }
             }
             Seg::Index(i) => s.push_str(&format!("[{i}]")),
         }
@@ -244,11 +247,150 @@ fn format_path(path: &[Seg]) -> String {
     s
 }
 
+/// A message on one line: control characters (of a quoted key, say) escaped.
+fn one_line(message: &str) -> String {
+    let mut s = String::new();
+    for c in message.trim().chars() {
+        if c.is_control() {
+            s.extend(c.escape_default());
+        } else {
+            s.push(c);
+        }
+    }
+    s
+}
+
+/// The error of the serde pass. The toml crate gives the span of the
+/// offending key or value and says what was expected; the field is the path
+/// at that place in the document.
+fn serde_error(file: &str, text: &str, e: &toml::de::Error) -> LoadError {
+    let span = e.span().unwrap_or(0..0);
+    let (line, column) = line_col(text, span.start);
+    let doc = text.parse::<toml_edit::Document<String>>().ok();
+    let mut path = doc.as_ref().and_then(|d| path_at(d.as_table(), span.start));
+    let mut message = one_line(e.message());
+    if let Some(key) = e
+        .message()
+        .strip_prefix("missing field `")
+        .and_then(|m| m.strip_suffix('`'))
+    {
+        // The span is that of the table that lacks the key, empty for the
+        // top level.
+        let mut p = if span.is_empty() {
+            Vec::new()
+        } else {
+            path.unwrap_or_default()
+        };
+        p.push(Seg::Key(key.to_string()));
+        path = Some(p);
+        message = format!("expected a value for `{key}`, found none (the field is required)");
+    } else if e.message() == "duplicate key" {
+        path = duplicate_key_path(text, span.clone());
+        let key = text.get(span).unwrap_or_default();
+        message = format!(
+            "expected each key once in a table, found `{}` again",
+            one_line(key)
+        );
+    }
+    LoadError {
+        file: file.to_string(),
+        line,
+        column,
+        field: path.filter(|p| !p.is_empty()).map(|p| format_path(&p)),
+        message,
+    }
+}
+
+/// The path of a key (`key_span`) or table header that repeats one before
+/// it. The document does not parse, but the text before the key's line
+/// usually does, and its last table is the key's.
+fn duplicate_key_path(text: &str, key_span: std::ops::Range<usize>) -> Option<Vec<Seg>> {
+    let line_start = text.get(..key_span.start)?.rfind('\n').map_or(0, |i| i + 1);
+    let written = text.get(line_start..key_span.end)?.trim();
+    let (header, written) = match written.strip_prefix('[') {
+        Some(rest) => (true, rest.trim_start_matches('[')),
+        None => (false, written),
+    };
+    // Only a plain (maybe dotted) key on its own line, not one inside an
+    // inline table.
+    let keyish = |c: char| c.is_alphanumeric() || " _-.\"'".contains(c);
+    if written.is_empty() || !written.chars().all(keyish) {
+        return None;
+    }
+    let mut path = if header {
+        Vec::new()
+    } else {
+        let before = text[..line_start]
+            .parse::<toml_edit::Document<String>>()
+            .ok()?;
+        path_at(before.as_table(), line_start).unwrap_or_default()
+    };
+    if written.contains(['"', '\'']) {
+        path.push(Seg::Key(written.to_string()));
+    } else {
+        path.extend(written.split('.').map(|k| Seg::Key(k.trim().to_string())));
+    }
+    Some(path)
+}
+
+/// The error of the validation pass, placed at the field's value (at the
+/// character, inside a map layer), or at the nearest enclosing key that is
+/// written.
+fn invalid_error(file: &str, text: &str, inv: Invalid) -> LoadError {
+    let doc = text.parse::<toml_edit::Document<String>>().ok();
+    let offset = doc.as_ref().map_or(0, |d| {
+        let (key, node) = span_of(d.as_table(), &inv.path);
+        let value = node.and_then(|n| n.span());
+        let inside = match (inv.in_string, node, &value) {
+            (Some(off), Some(Node::Value(toml_edit::Value::String(s))), Some(span)) => {
+                string_offset(text, span.clone(), s.value(), off)
+            }
+            _ => None,
+        };
+        inside.or(value.map(|v| v.start)).or(key).unwrap_or(0)
+    });
+    let (line, column) = line_col(text, offset);
+    LoadError {
+        file: file.to_string(),
+        line,
+        column,
+        field: Some(format_path(&inv.path)),
+        message: one_line(&inv.message),
+    }
+}
+
+/// Where byte `off` of a string value lies in the text, if the string is
+/// written without escapes (as a map layer is).
+fn string_offset(
+    text: &str,
+    span: std::ops::Range<usize>,
+    value: &str,
+    off: usize,
+) -> Option<usize> {
+    let raw = text.get(span.clone())?;
+    let quotes = ["\"\"\"", "'''", "\"", "'"]
+        .into_iter()
+        .find(|q| raw.starts_with(q))?;
+    let mut start = quotes.len();
+    if quotes.len() == 3 {
+        // TOML drops a newline right after the opening quotes.
+        let rest = &raw[start..];
+        start += if rest.starts_with("\r\n") {
+            2
+        } else {
+            usize::from(rest.starts_with('\n'))
+        };
+    }
+    (raw.get(start..start + value.len()) == Some(value))
+        .then_some(span.start + start + off.min(value.len()))
+}
+
 /// A value that broke a rule: which field, and what was expected.
 struct Invalid {
     path: Vec<Seg>,
-    /// Byte offset inside the value's text, for errors inside a map string.
-    offset_in_value: Option<usize>,
+    /// Byte offset inside the field's string value, for errors inside a map
+    /// layer.
+    in_string: Option<usize>,
     message: String,
 }
 
@@ -270,7 +412,7 @@ impl At {
     fn err<T>(&self, message: impl Into<String>) -> Result<T, Invalid> {
         Err(Invalid {
             path: self.0.clone(),
-            offset_in_value: None,
+            in_string: None,
             message: message.into(),
         })
     }
@@ -320,6 +462,14 @@ impl<'a> Node<'a> {
         matches!(self, Node::Table(_) | Node::Tables(_))
     }
 
+    /// Whether this is a table with a `[header]` that starts before `offset`.
+    fn header_before(self, offset: usize) -> bool {
+        match self {
+            Node::Table(t) => !t.is_dotted() && t.span().is_some_and(|s| s.start <= offset),
+            _ => false,
+        }
+    }
+
     /// The children: their path segment, the span of their key (if keyed)
     /// and the child itself.
     fn children(self) -> Vec<(Seg, Span, Node<'a>)> {
@@ -354,9 +504,9 @@ impl<'a> Node<'a> {
     }
 }
 
-/// Where the field at `path` is in the document: the start of its key (or
-/// of the nearest enclosing field that exists) and the start of its value.
-fn span_of(root: &toml_edit::Table, path: &[Seg]) -> (Option<usize>, Option<usize>) {
+/// The field at `path` in the document, if written, and the start of its
+/// key (or of the nearest enclosing key that is written).
+fn span_of<'a>(root: &'a toml_edit::Table, path: &[Seg]) -> (Option<usize>, Option<Node<'a>>) {
     let mut node = Node::Table(root);
     let mut key_start = None;
     for seg in path {
@@ -366,12 +516,12 @@ fn span_of(root: &toml_edit::Table, path: &[Seg]) -> (Option<usize>, Option<usiz
         key_start = key_span.map(|s| s.start).or(key_start);
         node = child;
     }
-    (key_start, node.span().map(|s| s.start))
+    (key_start, Some(node))
 }
 
 /// The path of the deepest field whose text holds the byte `offset`, or of
 /// the last table that starts before it.
-fn path_at(root: &toml_edit::Table, offset: usize) -> Option<String> {
+fn path_at(root: &toml_edit::Table, offset: usize) -> Option<Vec<Seg>> {
     fn holds(span: &Span, offset: usize) -> bool {
         span.as_ref()
             .is_some_and(|s| s.start <= offset && offset < s.end.max(s.start + 1))
@@ -384,7 +534,7 @@ fn path_at(root: &toml_edit::Table, offset: usize) -> Option<String> {
     ) -> bool {
         for (seg, key_span, child) in node.children() {
             path.push(seg);
-            if child.is_block() && child.span().is_some_and(|s| s.start <= offset) {
+            if child.header_before(offset) {
                 *last = Some(path.clone());
             }
             if holds(&key_span, offset) || holds(&child.span(), offset) {
@@ -401,9 +551,9 @@ fn path_at(root: &toml_edit::Table, offset: usize) -> Option<String> {
     let mut path = Vec::new();
     let mut last = None;
     if walk(Node::Table(root), offset, &mut path, &mut last) {
-        return Some(format_path(&path));
+        return Some(path);
     }
-    last.map(|p| format_path(&p))
+    last
 }
 
 // ---------------------------------------------------------------------------
@@ -651,19 +801,25 @@ struct ShapeIn<'a> {
 }
 
 fn shape(at: &At, s: ShapeIn<'_>, grid: &Grid) -> Result<Shape, Invalid> {
-    let given = [
-        s.rect.is_some(),
-        s.circle.is_some(),
-        s.polygon.is_some(),
-        s.cells.is_some(),
+    let given: Vec<&str> = [
+        ("rect", s.rect.is_some()),
+        ("circle", s.circle.is_some()),
+        ("polygon", s.polygon.is_some()),
+        ("cells", s.cells.is_some()),
     ]
-    .iter()
-    .filter(|x| **x)
-    .count();
-    if given != 1 {
-        return at.err(format!(
-            "expected exactly one shape (rect, circle, polygon or cells), found {given}"
-        ));
+    .into_iter()
+    .filter_map(|(k, present)| present.then_some(k))
+    .collect();
+    match given[..] {
+        [] => {
+            return at.err("expected one shape (rect, circle, polygon or cells), found none");
+        }
+        [_] => {}
+        [first, second, ..] => {
+            return at.key(second).err(format!(
+                "expected one shape (rect, circle, polygon or cells), found both {first} and {second}"
+            ));
+        }
     }
     if let Some(r) = s.rect {
         let at = at.key("rect");
@@ -789,7 +945,9 @@ fn traffic(at: &At, t: &FileTraffic, epoch_s: f64, n: usize) -> Result<Traffic, 
         .unwrap_or_else(|| format!("TFC{}", n + 1));
     let motion = match (&t.position, &t.track) {
         (Some(_), Some(_)) => {
-            return at.err("expected either position (with velocity_kt) or track, found both");
+            return at
+                .key("track")
+                .err("expected either position (with velocity_kt) or track, found both");
         }
         (None, None) => {
             return at.err("expected position (with velocity_kt) or track, found neither");
@@ -803,10 +961,12 @@ fn traffic(at: &At, t: &FileTraffic, epoch_s: f64, n: usize) -> Result<Traffic, 
             epoch_s,
         },
         (None, Some(track)) => {
-            let at = at.key("track");
             if t.velocity_kt.is_some() {
-                return at.err("expected no velocity_kt with a track (the track gives the motion)");
+                return at
+                    .key("velocity_kt")
+                    .err("expected no velocity_kt with a track (the track gives the motion)");
             }
+            let at = at.key("track");
             if track.is_empty() {
                 return at.err("expected at least one [x, y, t_s] point, found none");
             }
@@ -852,7 +1012,7 @@ impl Scenario {
         let mut restricted = Vec::new();
         let mut weather_list = Vec::new();
         if let Some(map) = &f.grid.map {
-            let (hash, tilde) = parse_map(&g.key("map"), map, &grid)?;
+            let [hash, tilde] = parse_map(&g.key("map"), map, &grid)?;
             if !hash.is_empty() {
                 restricted.push(Area {
                     name: "map".into(),
@@ -1039,71 +1199,119 @@ impl Scenario {
 
 /// Reads the map layer: rows of `.`, `#` and `~`, northernmost first. Blank
 /// lines are skipped and text after white space on a row is a comment.
-fn parse_map(at: &At, map: &str, grid: &Grid) -> Result<(Vec<[u32; 2]>, Vec<[u32; 2]>), Invalid> {
+/// Returns the `#` cells and the `~` cells, as `[col, row]`.
+fn parse_map(at: &At, map: &str, grid: &Grid) -> Result<[Vec<[u32; 2]>; 2], Invalid> {
+    // The rows: where each starts in the string, and its cells.
     let mut rows: Vec<(usize, &str)> = Vec::new();
     let mut offset = 0;
     for line in map.split_inclusive('\n') {
-        let body = line.trim_end_matches(['\n', '\r']);
-        let lead = body.len() - body.trim_start().len();
-        let token = body.trim_start().split_whitespace().next().unwrap_or("");
-        if !token.is_empty() {
-            rows.push((offset + lead, token));
+        let body = line.trim_start();
+        if let Some(token) = body.split_whitespace().next() {
+            rows.push((offset + line.len() - body.len(), token));
         }
         offset += line.len();
     }
-    let in_map = |off: usize, message: String| Invalid {
-        path: at.0.clone(),
-        // The value's text starts with the three quotes and, usually, a
-        // newline that TOML drops from the string.
-        offset_in_value: Some(3 + 1 + off),
-        message,
+    // Errors point at the character, `off` bytes into the string.
+    let fail = |off: usize, message: String| {
+        Err(Invalid {
+            path: at.0.clone(),
+            in_string: Some(off),
+            message,
+        })
     };
-    if rows.len() != grid.rows as usize {
-        return Err(in_map(
-            0,
+    let (want_rows, want_cols) = (grid.rows as usize, grid.cols as usize);
+    if rows.len() != want_rows {
+        // At the first row too many, or at the end of the map.
+        let off = rows.get(want_rows).map_or(map.len(), |r| r.0);
+        return fail(
+            off,
             format!(
-                "expected {} map rows (grid.rows), found {}",
-                grid.rows,
+                "expected {want_rows} map rows (grid.rows), found {}",
                 rows.len()
             ),
-        ));
+        );
     }
     let mut hash = Vec::new();
     let mut tilde = Vec::new();
-    for (k, (off, token)) in rows.iter().enumerate() {
-        let row = grid.rows - 1 - k as u32;
-        let n = token.chars().count();
-        if n != grid.cols as usize {
-            return Err(in_map(
-                *off,
+    for (k, &(off, token)) in rows.iter().enumerate() {
+        let row = (want_rows - 1 - k) as u32;
+        let wrong_length = |at_byte: usize| {
+            fail(
+                off + at_byte,
                 format!(
-                    "expected {} cells in map row {} (grid.cols), found {n}",
-                    grid.cols,
-                    k + 1
+                    "expected {want_cols} cells in map row {} (grid.cols), found {}",
+                    k + 1,
+                    token.chars().count()
                 ),
-            ));
-        }
-        for (col, (i, ch)) in token.char_indices().enumerate() {
+            )
+        };
+        let mut col = 0;
+        for (i, ch) in token.char_indices() {
+            if col == want_cols {
+                return wrong_length(i);
+            }
             match ch {
                 '.' => {}
                 '#' => hash.push([col as u32, row]),
                 '~' => tilde.push([col as u32, row]),
                 other => {
-                    return Err(in_map(
+                    return fail(
                         off + i,
                         format!(
                             "expected `.` (free), `#` (restricted) or `~` (weather) in the map, found `{other}`"
                         ),
-                    ));
+                    );
                 }
             }
+            col += 1;
+        }
+        if col < want_cols {
+            return wrong_length(token.len());
         }
     }
-    Ok((hash, tilde))
+    Ok([hash, tilde])
 }
 
 // ---------------------------------------------------------------------------
 // Writing.
+
+/// Turns the sub-tables of a table (`[restricted.circle]`) into inline ones.
+fn inline_subtables(t: &mut toml_edit::Table) {
+    let keys: Vec<String> = t
+        .iter()
+        .filter(|(_, v)| v.is_table())
+        .map(|(k, _)| k.to_string())
+        .collect();
+    for k in keys {
+        if let Some(item) = t.get_mut(&k) {
+            let sub = std::mem::take(item);
+            *item = match sub.into_table() {
+                Ok(table) => toml_edit::value(table.into_inline_table()),
+                Err(other) => other,
+            };
+        }
+        if let Some(mut key) = t.key_mut(&k) {
+            key.leaf_decor_mut().set_suffix(" ");
+        }
+    }
+}
+
+/// An array of tables as an inline array of inline tables, one per line.
+fn inline_array(a: toml_edit::ArrayOfTables) -> toml_edit::Array {
+    let mut arr = toml_edit::Array::new();
+    for mut t in a.into_iter() {
+        inline_subtables(&mut t);
+        let mut it = t.into_inline_table();
+        it.fmt();
+        arr.push(it);
+    }
+    for v in arr.iter_mut() {
+        v.decor_mut().set_prefix("\n  ");
+    }
+    arr.set_trailing("\n");
+    arr.set_trailing_comma(true);
+    arr
+}
 
 fn p2(v: Vec2) -> P2 {
     [v.x, v.y]

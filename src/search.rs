@@ -300,6 +300,12 @@ impl Search {
             .map(|e| e.state)
     }
 
+    /// How many states each cell has (headings times slots); the states of
+    /// cell `c` are `c * n .. (c + 1) * n`.
+    pub fn states_per_cell(&self) -> usize {
+        self.headings * self.slots
+    }
+
     /// `(cell, heading, slot)` of a state; the start is its cell with no
     /// heading. The heading is `None` where the search drops headings.
     pub fn decode(&self, state: StateId) -> (CellId, Option<usize>, usize) {

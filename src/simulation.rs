@@ -65,41 +65,132 @@ fn describe(u: &Update) -> String {
     format!("forecast update at {} s ({})", u.at_s, parts.join(", "))
 }
 
-/// Flies the scenario: plans at t = 0, then replans at each update.
-pub fn fly(s: &Scenario, dijkstra: bool) -> Result<Flight, SetupError> {
-    let mut epochs = vec![Epoch {
-        from_s: 0.0,
-        weather: s.weather.clone(),
-        traffic: s.traffic.clone(),
-    }];
-    let rules = Rules::for_scenario(s);
-    let mut search = Search::new(rules.clone(), dijkstra)?;
-    let first = plan_with(&mut search, rules.clone())?;
-    let mut replans = vec![Replan {
-        at_s: 0.0,
-        from_s: 0.0,
-        reason: "initial plan with the forecast at t = 0".into(),
-        found: first.found(),
-        cost: first.terms.map(|t| t.total),
-        elapsed: first.elapsed,
-    }];
-    let Some(mut route) = first.route else {
-        return Ok(Flight {
-            cells: vec![rules.start],
-            track: vec![(rules.grid.centre(rules.start), 0.0)],
+/// A flight in progress: the route it is on, the forecast in force, and the
+/// replans so far. [`Simulator::advance`] moves simulated time on, replanning
+/// at each update whose time comes; [`fly`] is that run to the end.
+pub struct Simulator {
+    scenario: Scenario,
+    search: Search,
+    epochs: Vec<Epoch>,
+    next_update: usize,
+    /// The route being flown: cells and the times it reaches them.
+    cells: Vec<CellId>,
+    times: Vec<f64>,
+    replans: Vec<Replan>,
+    now: f64,
+    found: bool,
+}
+
+impl Simulator {
+    /// Plans the scenario (with its limits as they are) at t = 0.
+    pub fn new(s: &Scenario, dijkstra: bool) -> Result<Simulator, SetupError> {
+        let rules = Rules::for_scenario(s);
+        let mut search = Search::new(rules.clone(), dijkstra)?;
+        let first = plan_with(&mut search, rules.clone())?;
+        let replans = vec![Replan {
+            at_s: 0.0,
+            from_s: 0.0,
+            reason: "initial plan with the forecast at t = 0".into(),
+            found: first.found(),
+            cost: first.terms.map(|t| t.total),
+            elapsed: first.elapsed,
+        }];
+        let found = first.found();
+        let (cells, times) = match first.route {
+            Some(r) => (r.cells, r.times),
+            None => (vec![rules.start], vec![0.0]),
+        };
+        Ok(Simulator {
+            scenario: s.clone(),
+            search,
+            epochs: vec![Epoch {
+                from_s: 0.0,
+                weather: s.weather.clone(),
+                traffic: s.traffic.clone(),
+            }],
+            next_update: 0,
+            cells,
+            times,
             replans,
-            min_separation: None,
-            weather_conflict: false,
-            arrived: false,
-            distance_nmi: 0.0,
-        });
-    };
-    for u in &s.updates {
-        let arrival = *route.times.last().expect("a route has a node");
-        if u.at_s >= arrival {
-            break;
+            now: 0.0,
+            found,
+        })
+    }
+
+    /// Whether a route was found at t = 0.
+    pub fn has_route(&self) -> bool {
+        self.found
+    }
+
+    pub fn now(&self) -> f64 {
+        self.now
+    }
+
+    /// When the airplane reaches the end gate.
+    pub fn arrival_s(&self) -> f64 {
+        *self.times.last().expect("a route has a node")
+    }
+
+    /// The route being flown, as it stands.
+    pub fn route(&self) -> (&[CellId], &[f64]) {
+        (&self.cells, &self.times)
+    }
+
+    pub fn replans(&self) -> &[Replan] {
+        &self.replans
+    }
+
+    /// The weather and traffic in force at the current time.
+    pub fn forecast(&self) -> (&[Weather], &[Traffic]) {
+        let e = self.epochs.last().expect("one epoch at least");
+        (&e.weather, &e.traffic)
+    }
+
+    /// The airplane's position and heading (degrees) at time `t` on the
+    /// current route.
+    pub fn position_at(&self, t: f64) -> (Vec2, Option<f64>) {
+        let g = &self.scenario.grid;
+        let i = self.times.partition_point(|&x| x <= t);
+        if i == 0 || self.cells.len() == 1 {
+            return (
+                g.centre(self.cells[0]),
+                self.scenario.aircraft.initial_heading_deg,
+            );
         }
-        let mut e = epochs.last().expect("one epoch at least").clone();
+        if i >= self.cells.len() {
+            let n = self.cells.len();
+            let d = g.centre(self.cells[n - 1]) - g.centre(self.cells[n - 2]);
+            return (g.centre(self.cells[n - 1]), Some(heading_deg(d)));
+        }
+        let (a, b) = (g.centre(self.cells[i - 1]), g.centre(self.cells[i]));
+        let (ta, tb) = (self.times[i - 1], self.times[i]);
+        (
+            a + (b - a) * ((t - ta) / (tb - ta)),
+            Some(heading_deg(b - a)),
+        )
+    }
+
+    /// Moves simulated time on to `t` (at most to the arrival), replanning at
+    /// each update whose time has come. Returns the replans it made.
+    pub fn advance(&mut self, t: f64) -> Result<&[Replan], SetupError> {
+        let before = self.replans.len();
+        while self.found {
+            let Some(u) = self.scenario.updates.get(self.next_update) else {
+                break;
+            };
+            if u.at_s > t || u.at_s >= self.arrival_s() {
+                break;
+            }
+            let u = u.clone();
+            self.next_update += 1;
+            self.apply(&u)?;
+        }
+        self.now = t.min(self.arrival_s()).max(self.now);
+        Ok(&self.replans[before..])
+    }
+
+    fn apply(&mut self, u: &Update) -> Result<(), SetupError> {
+        let mut e = self.epochs.last().expect("one epoch at least").clone();
         e.from_s = u.at_s;
         if let Some(w) = &u.weather {
             e.weather = w.clone();
@@ -107,53 +198,66 @@ pub fn fly(s: &Scenario, dijkstra: bool) -> Result<Flight, SetupError> {
         if let Some(t) = &u.traffic {
             e.traffic = t.clone();
         }
-        epochs.push(e.clone());
+        self.epochs.push(e.clone());
         // The node the airplane reaches next (or is at).
-        let i = route.times.partition_point(|&t| t < u.at_s);
-        if i + 1 >= route.cells.len() {
-            break;
+        let i = self.times.partition_point(|&t| t < u.at_s);
+        if i + 1 >= self.cells.len() {
+            return Ok(());
         }
+        let s = &self.scenario;
         let mut r = Rules::with_forecast(s, &e.weather, &e.traffic, s.search.neighborhood);
-        r.start = route.cells[i];
-        r.t0 = route.times[i];
+        r.start = self.cells[i];
+        r.t0 = self.times[i];
         if i > 0 {
-            let d = r.grid.centre(route.cells[i]) - r.grid.centre(route.cells[i - 1]);
+            let d = r.grid.centre(self.cells[i]) - r.grid.centre(self.cells[i - 1]);
             r.initial_heading_deg = Some(heading_deg(d));
         }
-        let p = plan_with(&mut search, r)?;
-        replans.push(Replan {
+        let p = plan_with(&mut self.search, r)?;
+        self.replans.push(Replan {
             at_s: u.at_s,
-            from_s: route.times[i],
+            from_s: self.times[i],
             reason: describe(u),
             found: p.found(),
             cost: p.terms.map(|t| t.total),
             elapsed: p.elapsed,
         });
         if let Some(new) = p.route {
-            route.cells.truncate(i);
-            route.times.truncate(i);
-            route.cells.extend_from_slice(&new.cells);
-            route.times.extend_from_slice(&new.times);
+            self.cells.truncate(i);
+            self.times.truncate(i);
+            self.cells.extend_from_slice(&new.cells);
+            self.times.extend_from_slice(&new.times);
+        }
+        Ok(())
+    }
+
+    /// The flight as flown so far (to the arrival, after `advance(inf)`).
+    pub fn flight(&self) -> Flight {
+        let grid = self.scenario.grid;
+        let track: Vec<(Vec2, f64)> = self
+            .cells
+            .iter()
+            .zip(&self.times)
+            .map(|(&c, &t)| (grid.centre(c), t))
+            .collect();
+        let (min_separation, weather_conflict) = judge(&track, &self.epochs);
+        let distance_nmi = track.windows(2).map(|w| (w[1].0 - w[0].0).norm()).sum();
+        Flight {
+            cells: self.cells.clone(),
+            track,
+            replans: self.replans.clone(),
+            min_separation,
+            weather_conflict,
+            arrived: self.found,
+            distance_nmi,
         }
     }
-    let grid = rules.grid;
-    let track: Vec<(Vec2, f64)> = route
-        .cells
-        .iter()
-        .zip(&route.times)
-        .map(|(&c, &t)| (grid.centre(c), t))
-        .collect();
-    let (min_separation, weather_conflict) = judge(&track, &epochs);
-    let distance_nmi = track.windows(2).map(|w| (w[1].0 - w[0].0).norm()).sum();
-    Ok(Flight {
-        cells: route.cells,
-        track,
-        replans,
-        min_separation,
-        weather_conflict,
-        arrived: true,
-        distance_nmi,
-    })
+}
+
+/// Flies the scenario: plans at t = 0, then replans at each update.
+pub fn fly(s: &Scenario, dijkstra: bool) -> Result<Flight, SetupError> {
+    let mut sim = Simulator::new(s, dijkstra)?;
+    sim.advance(f64::INFINITY)?;
+    Ok(sim.flight())
 }
 
 /// Measures a flown track against the forecast in force at each moment.

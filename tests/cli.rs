@@ -140,8 +140,12 @@ fn bad_input_exits_2_with_file_line_column() {
     let out = skyroute(&["plan", bad.to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
-    let line = text.lines().position(|l| l.contains("amax_deg")).unwrap() + 1;
-    assert!(err.contains(&format!("bad.toml:{line}:1")), "{err}");
+    let (line, col) = text
+        .lines()
+        .enumerate()
+        .find_map(|(i, l)| l.find("190.0").map(|c| (i + 1, c + 1)))
+        .unwrap();
+    assert!(err.contains(&format!("bad.toml:{line}:{col}: ")), "{err}");
     assert!(
         err.contains("limits.amax_deg") && err.contains("expected"),
         "{err}"
