@@ -214,6 +214,10 @@ impl Traffic {
             }
             Motion::Track(pts) => {
                 let mut best: Option<(f64, f64)> = None;
+                // A track of one point is an aircraft seen at one instant.
+                if let [(p, t)] = pts.as_slice() {
+                    return (ta <= *t && *t <= tb).then(|| ((plane_at(*t) - p).norm(), *t));
+                }
                 for w in pts.windows(2) {
                     let (p0, t0) = w[0];
                     let (p1, t1) = w[1];

@@ -409,6 +409,24 @@ impl Rules {
         })
     }
 
+    /// Checks standing at the start at `t0`, for a route of no moves (start
+    /// = goal): no traffic closer than the separation limit, no weather.
+    pub fn check_start(&self) -> Result<(), Rule> {
+        let p = self.grid.centre(self.start);
+        if self.moving_weather.iter().any(|w| w.covers(p, self.t0)) {
+            return Err(Rule::Weather);
+        }
+        let sep = self.limits.separation_nmi;
+        if self
+            .traffic
+            .iter()
+            .any(|x| x.position_at(self.t0).is_some_and(|q| (q - p).norm() < sep))
+        {
+            return Err(Rule::Separation);
+        }
+        Ok(())
+    }
+
     /// The cost terms of a route given by its cells (consecutive cells one
     /// move apart), without checking the rules.
     pub fn terms(&self, cells: &[CellId]) -> Terms {

@@ -371,6 +371,13 @@ impl Search {
                 self.status = Status::Running;
                 let start = self.rules.start;
                 if start == self.rules.goal {
+                    // A route of no moves: the airplane arrives at t0, and
+                    // must be clear then.
+                    if let Err(rule) = self.rules.check_start() {
+                        self.stats.rejected[rule as usize] += 1;
+                        self.status = Status::Exhausted;
+                        return Step::Exhausted;
+                    }
                     self.status = Status::Found(START);
                     return Step::Found;
                 }
