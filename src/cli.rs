@@ -92,6 +92,9 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = FlyFormat::Text)]
         format: FlyFormat,
     },
+    /// Run every query of a Moving AI benchmark scenario file and check the
+    /// optimal lengths (exit 1 on any mismatch).
+    Movingai(crate::movingai::MovingAiArgs),
     /// Print a random scenario (seeded, reproducible) that has a route.
     Random {
         #[arg(long)]
@@ -245,6 +248,7 @@ pub fn run(cli: Cli) -> ExitCode {
     };
     match command {
         Command::Tui(args) => run_tui(args),
+        Command::Movingai(args) => crate::movingai::run_cli(&args),
         Command::Render {
             file,
             size,

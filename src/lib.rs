@@ -52,6 +52,7 @@
 pub mod airspace;
 pub mod geometry;
 pub mod moves;
+pub mod movingai;
 pub mod plan;
 pub mod random;
 pub mod report;

@@ -1,0 +1,289 @@
+//! The planner against the Moving AI Lab benchmarks: every query's length
+//! must be the optimal one the scenario file gives.
+
+use skyroute::movingai::{
+    self, Query, RunOptions, Runner, ScenRun, load_map, load_scen, run_queries, run_scen,
+};
+use std::path::{Path, PathBuf};
+
+fn data() -> PathBuf {
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/movingai");
+    assert!(
+        d.join("arena.map").is_file(),
+        "the Moving AI data is missing: expected it in {}",
+        d.display()
+    );
+    d
+}
+
+/// Runs the queries of `name` that `keep` keeps; fails listing every
+/// mismatch.
+fn check(name: &str, dijkstra: bool, keep: impl Fn(usize, &Query) -> bool) -> ScenRun {
+    let dir = data();
+    let map = load_map(&dir.join(format!("{name}.map"))).unwrap();
+    let scen = dir.join(format!("{name}.map.scen"));
+    let queries = load_scen(&scen).unwrap();
+    let chosen: Vec<&Query> = queries
+        .iter()
+        .enumerate()
+        .filter(|(i, q)| keep(*i, q))
+        .map(|(_, q)| q)
+        .collect();
+    assert!(!chosen.is_empty(), "{name}: no query chosen");
+    let mut runner = Runner::new(&map, dijkstra).unwrap();
+    let run = run_queries(&mut runner, &scen.display().to_string(), chosen).unwrap();
+    let algo = if dijkstra { "Dijkstra" } else { "A*" };
+    println!("{name} ({algo}): {}", run.summary);
+    assert_eq!(
+        run.summary.mismatches,
+        0,
+        "{name}: {} of {} queries differ from the optimal length:\n{}",
+        run.summary.mismatches,
+        run.summary.queries,
+        run.mismatch_report()
+    );
+    run
+}
+
+#[test]
+fn arena_every_query_is_optimal() {
+    let run = check("arena", false, |_, _| true);
+    assert_eq!(run.summary.queries, 160);
+}
+
+#[test]
+fn rmtst01_every_query_is_optimal_and_no_path_means_no_route() {
+    let run = check("rmtst01", false, |_, _| true);
+    assert_eq!(run.summary.queries, 470);
+    let no_path: Vec<usize> = run
+        .results
+        .iter()
+        .filter(|r| r.query.expects_no_path())
+        .map(|r| r.query.line)
+        .collect();
+    assert!(!no_path.is_empty(), "rmtst01 has queries without a path");
+    assert_eq!(run.summary.no_route, no_path.len());
+}
+
+#[test]
+fn random512_sample_is_optimal() {
+    check("random512-25-0", false, |i, _| i % 10 == 0);
+}
+
+#[test]
+fn maze512_longest_queries_are_optimal() {
+    let queries = load_scen(&data().join("maze512-4-0.map.scen")).unwrap();
+    let last = queries.iter().map(|q| q.bucket).max().unwrap();
+    let run = check("maze512-4-0", false, |_, q| q.bucket == last);
+    assert_eq!(
+        run.results
+            .iter()
+            .filter(|r| r.query.bucket == last)
+            .count(),
+        10
+    );
+}
+
+#[test]
+fn brc202d_sample_is_optimal() {
+    check("brc202d", false, |i, _| i % 50 == 0);
+}
+
+#[test]
+fn dijkstra_gives_the_same_lengths_on_arena() {
+    let astar = check("arena", false, |_, _| true);
+    let dijkstra = check("arena", true, |_, _| true);
+    assert!(dijkstra.dijkstra);
+    for (a, d) in astar.results.iter().zip(&dijkstra.results) {
+        let (la, ld) = (a.length.unwrap(), d.length.unwrap());
+        assert!(
+            (la - ld).abs() < 1e-9,
+            "line {}: A* {la}, Dijkstra {ld}",
+            a.query.line
+        );
+        assert!(d.expanded >= a.expanded, "line {}", a.query.line);
+    }
+    assert!(dijkstra.summary.expanded > astar.summary.expanded);
+}
+
+/// Every query of every map (13,790; about 10 minutes in a release build on
+/// 2 cores, 9 of them for maze512-4-0):
+/// `cargo test --release --test movingai -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn every_query_of_every_map_is_optimal() {
+    for name in [
+        "arena",
+        "rmtst01",
+        "random512-25-0",
+        "maze512-4-0",
+        "brc202d",
+    ] {
+        check(name, false, |_, _| true);
+    }
+}
+
+#[test]
+fn run_scen_finds_the_map_and_samples() {
+    let opts = RunOptions {
+        dijkstra: false,
+        every: 4,
+    };
+    let run = run_scen(&data().join("arena.map.scen"), None, opts).unwrap();
+    assert_eq!(run.summary.queries, 40);
+    assert_eq!(run.summary.mismatches, 0, "{}", run.mismatch_report());
+}
+
+// ---------------------------------------------------------------------------
+// Bad input.
+
+fn temp_dir(test: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("skyroute-movingai-{}-{test}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// The error's text names the file and the line (and the field if given).
+fn assert_names(e: &movingai::Error, file: &Path, line: usize, field: Option<&str>, says: &str) {
+    let text = e.to_string();
+    assert_eq!(e.file, file.display().to_string(), "{text}");
+    assert_eq!(e.line, line, "{text}");
+    assert_eq!(e.field.as_deref(), field, "{text}");
+    assert!(
+        text.starts_with(&format!("{}:{line}: ", file.display())),
+        "{text}"
+    );
+    if let Some(f) = field {
+        assert!(text.contains(&format!("`{f}`")), "{text}");
+    }
+    assert!(text.contains(says), "expected `{says}` in: {text}");
+}
+
+#[test]
+fn malformed_maps_are_errors_naming_file_and_line() {
+    let dir = temp_dir("map");
+    let cases: [(&str, usize, &str); 7] = [
+        // A short row.
+        (
+            "type octile\nheight 3\nwidth 4\nmap\n....\n...\n....\n",
+            6,
+            "expected 4 cells in map row 2 (width), found 3",
+        ),
+        // Too few rows.
+        (
+            "type octile\nheight 3\nwidth 4\nmap\n....\n....\n",
+            7,
+            "expected 3 map rows (height), found 2",
+        ),
+        // Too many rows.
+        (
+            "type octile\nheight 1\nwidth 2\nmap\n..\n..\n",
+            6,
+            "expected the end of the map",
+        ),
+        // A bad height.
+        ("type octile\nheight -3\nwidth 4\nmap\n", 2, "found `-3`"),
+        // No width.
+        (
+            "type octile\nheight 1\nmap\n..\n",
+            3,
+            "expected a `width` line",
+        ),
+        // Another map type.
+        (
+            "type hex\nheight 1\nwidth 2\nmap\n..\n",
+            1,
+            "expected `type octile`",
+        ),
+        // No map line.
+        (
+            "type octile\nheight 1\nwidth 2\n",
+            3,
+            "expected a `map` line",
+        ),
+    ];
+    for (i, (text, line, says)) in cases.iter().enumerate() {
+        let p = write(&dir, &format!("bad{i}.map"), text);
+        let e = load_map(&p).unwrap_err();
+        assert_names(&e, &p, *line, None, says);
+    }
+    // A missing file.
+    let missing = dir.join("missing.map");
+    let e = load_map(&missing).unwrap_err();
+    assert!(e.to_string().contains("missing.map"), "{e}");
+    assert!(e.to_string().contains("cannot read"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn malformed_scenarios_are_errors_naming_file_line_and_field() {
+    let dir = temp_dir("scen");
+    let ok = "0\tt.map\t4\t3\t0\t0\t3\t0\t3";
+    let cases: [(String, usize, Option<&str>, &str); 6] = [
+        (
+            format!("version 1\n{ok}\n0\tt.map\t4\t3\tx\t0\t3\t0\t3\n"),
+            3,
+            Some("start_x"),
+            "expected a whole number, found `x`",
+        ),
+        (
+            format!("version 1\n{ok}\n0\tt.map\t4\t3\t0\t0\t3\t0\n"),
+            3,
+            None,
+            "expected 9 tab-separated fields",
+        ),
+        (
+            format!("version 1\n{ok}\n0\tt.map\t4\t3\t0\t0\t3\t3\t3\n"),
+            3,
+            Some("goal_y"),
+            "expected a coordinate from 0 to 2",
+        ),
+        (
+            "version 1\n0\tt.map\t4\t3\t0\t0\t3\t0\t-1\n".to_string(),
+            2,
+            Some("optimal"),
+            "found `-1`",
+        ),
+        (
+            "version 1\n0\tt.map\t4\t0\t0\t0\t3\t0\t3\n".to_string(),
+            2,
+            Some("height"),
+            "expected at least 1 cell",
+        ),
+        (format!("{ok}\n"), 1, None, "expected `version 1`"),
+    ];
+    for (i, (text, line, field, says)) in cases.iter().enumerate() {
+        let p = write(&dir, &format!("bad{i}.map.scen"), text);
+        let e = load_scen(&p).unwrap_err();
+        assert_names(&e, &p, *line, *field, says);
+    }
+    // Queries that do not fit their map: the error names the scenario file.
+    let map = write(
+        &dir,
+        "t.map",
+        "type octile\nheight 3\nwidth 4\nmap\n....\n.@..\n....\n",
+    );
+    for (text, field, says) in [
+        (
+            format!("version 1\n{ok}\n0\tt.map\t4\t3\t1\t1\t3\t0\t3\n"),
+            "start_x",
+            "blocked",
+        ),
+        (
+            format!("version 1\n{ok}\n0\tt.map\t5\t3\t1\t1\t3\t0\t3\n"),
+            "width",
+            "expected the map's width, 4, found 5",
+        ),
+    ] {
+        let scen = write(&dir, "t.map.scen", &text);
+        let e = run_scen(&scen, Some(&map), RunOptions::default()).unwrap_err();
+        assert_names(&e, &scen, 3, Some(field), says);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
