@@ -57,6 +57,8 @@ pub enum Action {
     Restart,
     /// Show the search's open and closed sets once it has ended.
     ToggleSets,
+    /// Scroll the help screen by this many lines.
+    HelpScroll(i16),
     /// Change Amax by this many degrees and replan.
     Amax(f64),
     /// Change Dmax by this many nmi and replan.
@@ -128,6 +130,8 @@ pub struct App {
     /// Where `w` saves.
     pub save_path: PathBuf,
     pub mode: Mode,
+    /// How far the help screen is scrolled.
+    pub help_scroll: u16,
     pub rules: Rules,
     /// The stepping search: the one planner, stepped.
     pub search: Search,
@@ -176,6 +180,7 @@ impl App {
             source,
             save_path,
             mode: Mode::Normal,
+            help_scroll: 0,
             rules,
             search,
             steps: 0,
@@ -367,6 +372,7 @@ pub fn update(app: &mut App, action: Action) {
     match action {
         Action::Quit => app.quit = true,
         Action::ToggleHelp => {
+            app.help_scroll = 0;
             app.mode = if app.mode == Mode::Help {
                 Mode::Normal
             } else {
@@ -406,6 +412,9 @@ pub fn update(app: &mut App, action: Action) {
             }
         }
         Action::ToggleSets => app.show_sets = !app.show_sets,
+        Action::HelpScroll(d) => {
+            app.help_scroll = (app.help_scroll as i32 + d as i32).clamp(0, 200) as u16;
+        }
         Action::Restart => {
             app.animating = false;
             if let Err(e) = app.restart_search() {

@@ -78,6 +78,8 @@ pub const BINDINGS: &[Binding] = &[
     bind(&[code(KeyCode::Esc)], "Esc", NORMAL, Action::Quit, "quit", ""),
     bind(&[ch('?')], "?", MAP, Action::ToggleHelp, "help: this screen", "help"),
     bind(&[ch('?'), code(KeyCode::Esc)], "?/Esc", HELP, Action::ToggleHelp, "close the help", "close"),
+    bind(&[code(KeyCode::Down), ch('j')], "↓/j", HELP, Action::HelpScroll(1), "scroll the help down", "scroll"),
+    bind(&[code(KeyCode::Up), ch('k')], "↑/k", HELP, Action::HelpScroll(-1), "scroll the help up", ""),
     // The search.
     bind(&[ch('n')], "n", MAP, Action::Step, "search: expand one state", "step"),
     bind(&[ch('N')], "N", MAP, Action::StepMany, "search: expand 100 states", ""),
@@ -88,12 +90,12 @@ pub const BINDINGS: &[Binding] = &[
     bind(&[ch('c')], "c", MAP, Action::Restart, "search: restart from the start gate", ""),
     // Live limits.
     bind(&[ch('a')], "a", MAP, Action::Amax(-5.0), "Amax -5 deg, replan", ""),
-    bind(&[ch('A')], "a/A", MAP, Action::Amax(5.0), "Amax +5 deg, replan", "Amax±"),
+    bind(&[ch('A')], "a/A", MAP, Action::Amax(5.0), "Amax +5 deg, replan", "Amax"),
     bind(&[ch('d')], "d", MAP, Action::Dmax(-2.0), "Dmax -2 nmi, replan", ""),
-    bind(&[ch('D')], "d/D", MAP, Action::Dmax(2.0), "Dmax +2 nmi, replan", "Dmax±"),
+    bind(&[ch('D')], "d/D", MAP, Action::Dmax(2.0), "Dmax +2 nmi, replan", "Dmax"),
     bind(&[ch('o')], "o", MAP, Action::DmaxToggle, "Dmax off / back on, replan", ""),
     bind(&[ch('s')], "s", MAP, Action::Separation(-0.5), "separation -0.5 nmi, replan", ""),
-    bind(&[ch('S')], "s/S", MAP, Action::Separation(0.5), "separation +0.5 nmi, replan", "sep±"),
+    bind(&[ch('S')], "s/S", MAP, Action::Separation(0.5), "separation +0.5 nmi, replan", "sep"),
     // Flight playback.
     bind(&[ch(' ')], "Space", MAP, Action::TogglePlay, "flight: play / pause", "fly"),
     bind(&[ch('.')], ".", MAP, Action::Scrub(10.0), "flight: forward 10 s", ""),

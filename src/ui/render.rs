@@ -3,7 +3,7 @@
 //! figures, above a footer generated from the key table.
 
 use super::app::{App, Mode, PlanView, airplane, best_label, rejections};
-use super::keymap::bindings_of;
+use super::keymap::{BINDINGS, bindings_of};
 use super::theme::{ColorMode, Layer, cursor_style, dim, layer_style, strong, warn};
 use crate::airspace::CellId;
 use crate::geometry::{Rect as NmiRect, TOUCH_EPS, cell_rect, point_segment_distance};
@@ -53,8 +53,9 @@ pub fn render(app: &App, look: Look, area: Rect, buf: &mut Buffer) {
     render_panel(app, look, panel, scale, buf);
     render_footer(app, look, footer, buf);
     if app.mode == Mode::Help {
-        render_help(look, area, buf);
+        render_help(look, app.help_scroll, area, buf);
     }
+    ascii_guard(look, area, buf);
 }
 
 /// How grid cells map to terminal cells.
@@ -242,7 +243,7 @@ fn trace(app: &App, cells: &[CellId]) -> Vec<CellId> {
 fn render_map(app: &App, look: Look, area: Rect, scale: Scale, buf: &mut Buffer) {
     let g = app.scenario.grid;
     let title = format!(" {} x {} cells of {} nmi ", g.cols, g.rows, g.cell_nmi);
-    let block = Block::default().borders(Borders::ALL).title(title);
+    let block = frame_block(look, &title);
     let inner = block.inner(area);
     block.render(area, buf);
     if inner.width == 0 || inner.height == 0 {
@@ -321,11 +322,14 @@ fn render_panel(app: &App, look: Look, area: Rect, scale: Scale, buf: &mut Buffe
     )));
     lines.push(Line::from(vec![
         head("Limits"),
-        Span::raw(format!(
-            "Amax {}°  Dmax {}  Sep {}",
-            l.amax_deg,
-            l.dmax_nmi.map_or("off".to_string(), |d| format!("{d}")),
-            l.separation_nmi
+        Span::raw(text(
+            look,
+            &format!(
+                "Amax {}°  Dmax {}  Sep {}",
+                l.amax_deg,
+                l.dmax_nmi.map_or("off".to_string(), |d| format!("{d}")),
+                l.separation_nmi
+            ),
         )),
         Span::styled(" nmi", dim(look.color)),
     ]));
@@ -432,7 +436,7 @@ fn render_panel(app: &App, look: Look, area: Rect, scale: Scale, buf: &mut Buffe
         lines.push(Line::from(Span::styled(m.clone(), warn(look.color))));
     }
     legend_lines(app, look, scale, &mut lines);
-    let block = Block::default().borders(Borders::ALL).title(" skyroute ");
+    let block = frame_block(look, " skyroute ");
     Paragraph::new(lines)
         .block(block)
         .wrap(Wrap { trim: false })
@@ -505,7 +509,7 @@ fn plan_lines(
             if let Some(x) = &view.relax {
                 let mut opts = Vec::new();
                 if let Some(a) = x.amax_deg {
-                    opts.push(format!("Amax {a:.1}°"));
+                    opts.push(text(look, &format!("Amax {a:.1}°")));
                 }
                 match x.dmax_nmi {
                     Some(Some(d)) => opts.push(format!("Dmax {d:.1} nmi")),
@@ -608,7 +612,7 @@ fn inspector_lines(app: &App, lines: &mut Vec<Line<'_>>) {
             .collect();
         lines.push(Line::from(vec![
             head(""),
-            Span::raw(format!("moves in rejected: {}", s.join(", "))),
+            Span::raw(format!("moves into it rejected: {}", s.join(", "))),
         ]));
     }
 }
@@ -657,14 +661,17 @@ fn render_footer(app: &App, look: Look, area: Rect, buf: &mut Buffer) {
         strong().add_modifier(ratatui::style::Modifier::REVERSED),
     )];
     for b in bindings_of(app.mode).filter(|b| !b.hint.is_empty()) {
-        spans.push(Span::styled(format!(" {}", b.label), strong()));
-        spans.push(Span::styled(format!(" {}", b.hint), dim(look.color)));
+        spans.push(Span::styled(format!(" {}", text(look, b.label)), strong()));
+        spans.push(Span::styled(
+            format!(" {}", text(look, b.hint)),
+            dim(look.color),
+        ));
     }
     Paragraph::new(Line::from(spans)).render(area, buf);
 }
 
-fn render_help(look: Look, area: Rect, buf: &mut Buffer) {
-    let w = area.width.saturating_sub(4).min(76);
+fn render_help(look: Look, scroll: u16, area: Rect, buf: &mut Buffer) {
+    let w = area.width.saturating_sub(4).min(118);
     let h = area.height.saturating_sub(2);
     let popup = Rect {
         x: area.x + (area.width - w) / 2,
@@ -673,28 +680,95 @@ fn render_help(look: Look, area: Rect, buf: &mut Buffer) {
         height: h,
     };
     Clear.render(popup, buf);
-    let mut lines = Vec::new();
-    for mode in [Mode::Normal, Mode::Inspect, Mode::Help] {
-        lines.push(Line::from(Span::styled(
-            format!("{} mode", mode.name()),
-            strong(),
-        )));
-        for b in bindings_of(mode) {
+    // Each binding once, under the modes it works in.
+    let groups: [(&str, &[Mode]); 5] = [
+        ("everywhere", &[Mode::Normal, Mode::Inspect, Mode::Help]),
+        ("map and inspector", &[Mode::Normal, Mode::Inspect]),
+        ("map", &[Mode::Normal]),
+        ("inspector", &[Mode::Inspect]),
+        ("help", &[Mode::Help]),
+    ];
+    let mut lines: Vec<Line> = Vec::new();
+    for (name, modes) in groups {
+        let rows: Vec<_> = BINDINGS.iter().filter(|b| b.modes == modes).collect();
+        if rows.is_empty() {
+            continue;
+        }
+        lines.push(Line::from(Span::styled(name.to_string(), strong())));
+        for b in rows {
             lines.push(Line::from(vec![
-                Span::styled(format!("  {:<8}", b.label), strong()),
+                Span::styled(format!("  {:<8}", text(look, b.label)), strong()),
                 Span::raw(b.description),
             ]));
         }
     }
-    let _ = look;
-    Paragraph::new(lines)
-        .block(
-            Block::default()
-                .borders(Borders::ALL)
-                .title(" keys (? or Esc closes) "),
-        )
-        .wrap(Wrap { trim: false })
-        .render(popup, buf);
+    let block = frame_block(look, " keys (? or Esc closes) ");
+    let inner = block.inner(popup);
+    block.render(popup, buf);
+    // Two columns when one is not tall enough, scrolled together (j/k)
+    // when two are not either.
+    if lines.len() <= inner.height as usize {
+        Paragraph::new(lines).render(inner, buf);
+    } else {
+        let [left, right] = Layout::horizontal([Constraint::Fill(1), Constraint::Fill(1)])
+            .spacing(2)
+            .areas(inner);
+        let rest = lines.split_off(lines.len().div_ceil(2));
+        let max = (rest.len().max(lines.len()) as u16).saturating_sub(inner.height);
+        let off = scroll.min(max);
+        Paragraph::new(lines).scroll((off, 0)).render(left, buf);
+        Paragraph::new(rest).scroll((off, 0)).render(right, buf);
+    }
+}
+
+/// A bordered block, with ASCII borders where asked.
+fn frame_block(look: Look, title: &str) -> Block<'static> {
+    let b = Block::default()
+        .borders(Borders::ALL)
+        .title(title.to_string());
+    if look.ascii {
+        b.border_set(ratatui::symbols::border::Set {
+            top_left: "+",
+            top_right: "+",
+            bottom_left: "+",
+            bottom_right: "+",
+            vertical_left: "|",
+            vertical_right: "|",
+            horizontal_top: "-",
+            horizontal_bottom: "-",
+        })
+    } else {
+        b
+    }
+}
+
+/// Text as the look allows: arrows and symbols spelled out in ASCII.
+fn text(look: Look, s: &str) -> String {
+    if !look.ascii {
+        return s.to_string();
+    }
+    s.replace('←', "Left")
+        .replace('→', "Right")
+        .replace('↑', "Up")
+        .replace('↓', "Down")
+        .replace('°', " deg")
+        .replace('±', "+-")
+}
+
+/// In ASCII mode, anything the text left that is not ASCII becomes `?`,
+/// so that the frame is ASCII whatever a name holds.
+fn ascii_guard(look: Look, area: Rect, buf: &mut Buffer) {
+    if !look.ascii {
+        return;
+    }
+    for y in area.y..area.y + area.height {
+        for x in area.x..area.x + area.width {
+            let cell = &mut buf[(x, y)];
+            if !cell.symbol().is_ascii() {
+                cell.set_char('?');
+            }
+        }
+    }
 }
 
 /// Renders the UI into a fresh buffer of `w x h` and returns it as text,

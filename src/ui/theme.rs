@@ -47,12 +47,12 @@ pub enum Layer {
     Open,
     /// Expanded by the search.
     Closed,
+    /// The previous route (under the obstacles, which it must not hide).
+    Ghost,
     Weather,
     Restricted,
     /// The separation ring around another aircraft.
     Ring,
-    /// The previous route.
-    Ghost,
     Route,
     /// The state being expanded.
     Current,
@@ -69,10 +69,10 @@ impl Layer {
         Layer::Reference,
         Layer::Open,
         Layer::Closed,
+        Layer::Ghost,
         Layer::Weather,
         Layer::Restricted,
         Layer::Ring,
-        Layer::Ghost,
         Layer::Route,
         Layer::Current,
         Layer::Start,

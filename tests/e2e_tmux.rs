@@ -1,0 +1,125 @@
+//! The real binary in a real terminal, as a person uses it: tmux runs a
+//! shell, the shell runs `skyroute`, keys are sent and the pane is read.
+//! CI installs tmux (`.ci/run`); without it this test fails and says so.
+
+use std::process::Command;
+use std::thread::sleep;
+use std::time::{Duration, Instant};
+
+struct Session(String);
+
+impl Session {
+    fn tmux(&self, args: &[&str]) -> String {
+        let out = Command::new("tmux")
+            .arg("-u")
+            .args(args)
+            .output()
+            .expect("tmux runs");
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    }
+
+    fn send(&self, keys: &[&str]) {
+        let mut args = vec!["send-keys", "-t", &self.0];
+        args.extend_from_slice(keys);
+        self.tmux(&args);
+    }
+
+    fn screen(&self) -> String {
+        self.tmux(&["capture-pane", "-p", "-t", &self.0])
+    }
+
+    /// Waits until the pane shows `what`, and returns the pane.
+    fn wait_for(&self, what: &str) -> String {
+        let t = Instant::now();
+        loop {
+            let s = self.screen();
+            if s.contains(what) {
+                return s;
+            }
+            if t.elapsed() > Duration::from_secs(20) {
+                panic!("the pane never showed `{what}`; it shows:\n{s}");
+            }
+            sleep(Duration::from_millis(100));
+        }
+    }
+}
+
+impl Drop for Session {
+    fn drop(&mut self) {
+        let _ = Command::new("tmux")
+            .args(["kill-session", "-t", &self.0])
+            .output();
+    }
+}
+
+/// The inside of the map's frame: the columns between the first two `│`
+/// of each row.
+fn map_of(screen: &str) -> String {
+    screen
+        .lines()
+        .filter_map(|l| {
+            let mut parts = l.split('│');
+            parts.next()?;
+            parts.next().map(|m| format!("{m}\n"))
+        })
+        .collect()
+}
+
+#[test]
+fn a_person_opens_changes_amax_and_quits() {
+    if Command::new("tmux").arg("-V").output().is_err() {
+        panic!("tmux is not installed: `apt-get install -y tmux` (CI's .ci/run does)");
+    }
+    let name = format!("skyroute-e2e-{}", std::process::id());
+    let s = Session(name.clone());
+    s.tmux(&[
+        "new-session",
+        "-d",
+        "-s",
+        &name,
+        "-x",
+        "100",
+        "-y",
+        "32",
+        "-e",
+        "LANG=C.UTF-8",
+        "-e",
+        "PS1=$ ",
+        "bash",
+        "--norc",
+        "--noprofile",
+    ]);
+    s.wait_for("$");
+    let bin = env!("CARGO_BIN_EXE_skyroute");
+    // From another folder: the default scenario is embedded.
+    s.send(&[&format!("cd / && {bin}"), "Enter"]);
+    let first = s.wait_for("Amax 45°");
+    // The map is there: the gates, an area and the route.
+    assert!(first.contains("30 x 30 cells of 2 nmi"), "{first}");
+    for glyph in ['S', 'G', '█', '▓', '●'] {
+        assert!(first.contains(glyph), "no `{glyph}` on the map:\n{first}");
+    }
+    let map_before = map_of(&first);
+    assert!(map_before.contains('●') && !map_before.contains('╌'));
+    // Amax -5: a new value, a replan, a new route.
+    s.send(&["a"]);
+    let after = s.wait_for("Amax 40°");
+    assert!(
+        after.contains("Amax -5: cost"),
+        "the replan is logged:\n{after}"
+    );
+    let map_after = map_of(&after);
+    assert_ne!(map_before, map_after, "the route changed:\n{after}");
+    assert!(
+        map_after.contains('╌'),
+        "the previous route is drawn faintly:\n{after}"
+    );
+    // q quits and the shell is back, the screen restored.
+    s.send(&["q"]);
+    s.send(&["echo shell-is-back-$?", "Enter"]);
+    let end = s.wait_for("shell-is-back-0");
+    assert!(
+        !end.contains("30 x 30 cells"),
+        "the alternate screen was left:\n{end}"
+    );
+}

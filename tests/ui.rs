@@ -1,0 +1,584 @@
+//! The terminal UI without a terminal: snapshots of rendered frames on
+//! ratatui's TestBackend, the colours that matter, the update logic driven
+//! by actions, and the key table.
+
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
+use ratatui::style::Color;
+use skyroute::scenario::Scenario;
+use skyroute::ui::app::{Action, App, Dir, Mode, save_atomic, update};
+use skyroute::ui::keymap::{BINDINGS, Key, bindings_of, lookup, parse_keys};
+use skyroute::ui::render::{Look, buffer_text, render};
+use skyroute::ui::theme::{ColorMode, Layer, RESTRICTED_RGB, ROUTE_RGB, WEATHER_RGB};
+use std::path::{Path, PathBuf};
+
+fn path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenarios")
+        .join(name)
+}
+
+fn app(name: &str) -> App {
+    let s = Scenario::load(&path(name)).unwrap_or_else(|e| panic!("{e}"));
+    let mut a = App::new(s, Some(path(name))).unwrap();
+    a.show_timings = false;
+    a
+}
+
+fn keys(a: &mut App, k: &str) {
+    skyroute::ui::replay(a, &parse_keys(k).unwrap());
+}
+
+const UNICODE: Look = Look {
+    ascii: false,
+    color: ColorMode::True,
+};
+
+fn terminal(a: &App, look: Look, w: u16, h: u16) -> Terminal<TestBackend> {
+    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
+    t.draw(|f| render(a, look, f.area(), f.buffer_mut()))
+        .unwrap();
+    t
+}
+
+fn frame(a: &App, w: u16, h: u16) -> String {
+    buffer_text(terminal(a, UNICODE, w, h).backend().buffer())
+}
+
+/// Snapshots of one state at both required sizes.
+macro_rules! snap {
+    ($name:literal, $app:expr) => {{
+        let a = $app;
+        insta::assert_snapshot!(concat!($name, "_80x24"), frame(&a, 80, 24));
+        insta::assert_snapshot!(concat!($name, "_120x40"), frame(&a, 120, 40));
+    }};
+}
+
+#[test]
+fn snapshot_opening_view_of_case1() {
+    snap!("opening_case1", app("case1.toml"));
+}
+
+#[test]
+fn snapshot_mid_search() {
+    let mut a = app("case1.toml");
+    keys(&mut a, "NNnnnnn");
+    assert_eq!(a.steps, 205);
+    snap!("mid_search", a);
+}
+
+#[test]
+fn snapshot_after_amax_change() {
+    let mut a = app("case1.toml");
+    keys(&mut a, "a");
+    assert_eq!(a.scenario.limits.amax_deg, 40.0);
+    snap!("amax_replan", a);
+}
+
+#[test]
+fn snapshot_no_route() {
+    snap!("no_route", app("no_route.toml"));
+}
+
+#[test]
+fn snapshot_help() {
+    let mut a = app("case1.toml");
+    keys(&mut a, "?");
+    snap!("help", &a);
+    // Scrolled to the end at 80 x 24, the last rows show.
+    keys(&mut a, "jjjjjjjjjjjjjjjjjjjj");
+    let f = frame(&a, 80, 24);
+    assert!(f.contains("scroll the help up"), "{f}");
+    insta::assert_snapshot!("help_scrolled_80x24", f);
+}
+
+#[test]
+fn snapshot_mid_playback_after_update_replan() {
+    let mut a = app("update.toml");
+    keys(&mut a, "...............");
+    let p = a.playback.as_ref().unwrap();
+    assert_eq!(p.sim.now(), 150.0);
+    assert_eq!(p.sim.replans().len(), 2, "replanned at the update");
+    snap!("playback_replan", a);
+}
+
+#[test]
+fn snapshot_too_small() {
+    let a = app("case1.toml");
+    let f = frame(&a, 50, 12);
+    assert!(
+        f.starts_with("terminal too small: 50 x 12, need 60 x 18"),
+        "{f}"
+    );
+    insta::assert_snapshot!("too_small", f);
+}
+
+#[test]
+fn snapshot_ascii_and_inspector() {
+    let mut a = app("case1.toml");
+    keys(&mut a, "illlllllllljjjjjjj");
+    let look = Look {
+        ascii: true,
+        color: ColorMode::None,
+    };
+    let f = buffer_text(terminal(&a, look, 80, 24).backend().buffer());
+    assert!(f.is_ascii(), "{f}");
+    insta::assert_snapshot!("ascii_inspector_80x24", f);
+}
+
+/// The cells of a buffer showing a glyph, with their foreground colours.
+fn colours_of(t: &Terminal<TestBackend>, glyph: char) -> Vec<Color> {
+    let buf = t.backend().buffer();
+    buf.content()
+        .iter()
+        .filter(|c| c.symbol() == glyph.to_string())
+        .map(|c| c.fg)
+        .collect()
+}
+
+#[test]
+fn obstacles_are_red_and_the_route_black() {
+    let a = app("case1.toml");
+    let rgb = |c: (u8, u8, u8)| Color::Rgb(c.0, c.1, c.2);
+    for (mode, restricted, weather, route) in [
+        (
+            ColorMode::True,
+            rgb(RESTRICTED_RGB),
+            rgb(WEATHER_RGB),
+            rgb(ROUTE_RGB),
+        ),
+        (
+            ColorMode::Indexed,
+            Color::Indexed(160),
+            Color::Indexed(88),
+            Color::Indexed(16),
+        ),
+        (ColorMode::Basic, Color::LightRed, Color::Red, Color::Black),
+        (ColorMode::None, Color::Reset, Color::Reset, Color::Reset),
+    ] {
+        let look = Look {
+            ascii: false,
+            color: mode,
+        };
+        let t = terminal(&a, look, 120, 40);
+        // The legend shows each glyph once too; every one must be coloured.
+        let r = colours_of(&t, Layer::Restricted.glyph(false));
+        let w = colours_of(&t, Layer::Weather.glyph(false));
+        let p = colours_of(&t, Layer::Route.glyph(false));
+        assert!(r.len() > 20 && w.len() > 10 && p.len() > 20, "{mode:?}");
+        assert!(r.iter().all(|c| *c == restricted), "{mode:?}: {r:?}");
+        assert!(w.iter().all(|c| *c == weather), "{mode:?}");
+        assert!(p.iter().all(|c| *c == route), "{mode:?}");
+        // Restricted areas and weather differ in shade wherever there is colour.
+        if mode != ColorMode::None {
+            assert_ne!(restricted, weather);
+        }
+    }
+}
+
+#[test]
+fn frames_are_deterministic() {
+    let run = || {
+        let mut a = app("case1.toml");
+        keys(&mut a, "NnnaASi<Right><Down>..");
+        frame(&a, 120, 40)
+    };
+    assert_eq!(run(), run());
+}
+
+#[test]
+fn no_size_makes_it_panic() {
+    let mut a = app("case1.toml");
+    keys(&mut a, "Nz");
+    for (w, h) in [
+        (0, 0),
+        (1, 1),
+        (0, 30),
+        (200, 0),
+        (59, 18),
+        (60, 17),
+        (60, 18),
+        (300, 100),
+    ] {
+        let _ = frame(&a, w, h);
+    }
+    // A resize storm, zoomed and panned.
+    for i in 0..200u16 {
+        let (w, h) = ((i * 37) % 260, (i * 11) % 90);
+        let _ = frame(&a, w, h);
+        if i % 20 == 0 {
+            keys(&mut a, "zl");
+        }
+    }
+}
+
+#[test]
+fn amax_change_replans_and_keeps_a_ghost() {
+    let mut a = app("case1.toml");
+    let before = a.plan.plan.terms.unwrap().total;
+    update(&mut a, Action::Amax(-5.0));
+    assert_eq!(a.scenario.limits.amax_deg, 40.0);
+    let after = a.plan.plan.terms.unwrap().total;
+    assert!(after > before, "a tighter Amax cannot be cheaper");
+    let ghost = a.ghost.as_ref().expect("the previous plan is kept");
+    assert!((ghost.plan.terms.unwrap().total - before).abs() < 1e-12);
+    // The same planner as the command line.
+    let p =
+        skyroute::plan::plan(&skyroute::rules::Rules::for_scenario(&a.scenario), false).unwrap();
+    assert_eq!(
+        p.route.unwrap().cells,
+        a.plan.plan.route.as_ref().unwrap().cells
+    );
+    // Limits clamp to their ranges.
+    for _ in 0..50 {
+        update(&mut a, Action::Amax(5.0));
+    }
+    assert_eq!(a.scenario.limits.amax_deg, 180.0);
+}
+
+#[test]
+fn dmax_toggles_off_and_back_and_separation_moves() {
+    let mut a = app("case1.toml");
+    update(&mut a, Action::DmaxToggle);
+    assert_eq!(a.scenario.limits.dmax_nmi, None);
+    update(&mut a, Action::Dmax(2.0));
+    assert_eq!(a.scenario.limits.dmax_nmi, None, "no change while off");
+    update(&mut a, Action::DmaxToggle);
+    assert_eq!(a.scenario.limits.dmax_nmi, Some(20.0));
+    update(&mut a, Action::Dmax(-2.0));
+    assert_eq!(a.scenario.limits.dmax_nmi, Some(18.0));
+    update(&mut a, Action::Separation(0.5));
+    assert_eq!(a.scenario.limits.separation_nmi, 5.5);
+    let sep = a.plan.plan.min_separation.as_ref().unwrap().distance_nmi;
+    assert!(sep >= 5.5);
+}
+
+#[test]
+fn stepping_forward_and_back_replays_the_same_search() {
+    let mut a = app("case1.toml");
+    assert!(a.search.is_done(), "the app opens on a finished plan");
+    update(&mut a, Action::Step);
+    assert_eq!(a.steps, 1, "stepping a finished search starts it over");
+    for _ in 0..9 {
+        update(&mut a, Action::Step);
+    }
+    let tenth = a.search.last_expansion().clone();
+    update(&mut a, Action::Step);
+    update(&mut a, Action::StepBack);
+    assert_eq!(a.steps, 10);
+    let again = a.search.last_expansion();
+    assert_eq!(
+        (again.state, again.g, again.successors.len()),
+        (tenth.state, tenth.g, tenth.successors.len())
+    );
+    update(&mut a, Action::RunToEnd);
+    assert!(a.search.is_done());
+    assert_eq!(
+        a.search.route().unwrap().cells,
+        a.plan.plan.route.as_ref().unwrap().cells
+    );
+    // Animation steps on ticks and stops at the end.
+    update(&mut a, Action::ToggleRun);
+    assert!(a.animating && a.steps == 0);
+    update(&mut a, Action::Tick(std::time::Duration::from_millis(33)));
+    assert_eq!(a.steps, skyroute::ui::app::ANIMATION_STEPS);
+}
+
+#[test]
+fn inspector_moves_the_cursor_and_edits() {
+    let mut a = app("tight_amax.toml");
+    update(&mut a, Action::ToggleInspect);
+    assert_eq!(a.mode, Mode::Inspect);
+    let (c, r) = a.cursor;
+    update(&mut a, Action::Move(Dir::East));
+    update(&mut a, Action::Move(Dir::North));
+    assert_eq!(a.cursor, (c + 1, r + 1));
+    // Put a restricted cell on the route: the replan avoids it.
+    let route = a.plan.plan.route.clone().unwrap();
+    let on_route = route.cells[route.cells.len() / 2];
+    a.cursor = a.scenario.grid.col_row(on_route);
+    update(&mut a, Action::ToggleCell);
+    assert!(a.rules.static_obstacles().is_restricted_cell(on_route));
+    assert!(
+        !a.plan
+            .plan
+            .route
+            .as_ref()
+            .unwrap()
+            .cells
+            .contains(&on_route)
+    );
+    update(&mut a, Action::ToggleCell);
+    assert!(!a.rules.static_obstacles().is_restricted_cell(on_route));
+    // Move the end gate.
+    a.cursor = (20, 20);
+    update(&mut a, Action::SetGoal);
+    assert_eq!(a.rules.goal, a.scenario.grid.id(20, 20));
+    assert_eq!(
+        *a.plan.plan.route.as_ref().unwrap().cells.last().unwrap(),
+        a.rules.goal
+    );
+    // An obstacle on a gate, or a gate in an obstacle, is refused with a
+    // message, and nothing changes.
+    let before = a.scenario.clone();
+    update(&mut a, Action::ToggleCell);
+    assert_eq!(a.scenario, before);
+    assert!(
+        a.message.as_ref().unwrap().contains("not applied"),
+        "{:?}",
+        a.message
+    );
+    a.cursor = (5, 5);
+    update(&mut a, Action::ToggleCell);
+    let with_cell = a.scenario.clone();
+    assert_ne!(with_cell, before);
+    update(&mut a, Action::SetStart);
+    assert_eq!(a.scenario, with_cell);
+    assert!(
+        a.message.as_ref().unwrap().contains("not applied"),
+        "{:?}",
+        a.message
+    );
+    update(&mut a, Action::ToggleInspect);
+    assert_eq!(a.mode, Mode::Normal);
+}
+
+fn temp_dir(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("skyroute-ui-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn saving_writes_a_file_that_plan_loads_back() {
+    let dir = temp_dir("save");
+    let mut a = app("case1.toml");
+    a.save_path = dir.join("saved.toml");
+    update(&mut a, Action::Amax(-5.0));
+    update(&mut a, Action::Save);
+    let back = Scenario::load(&a.save_path).unwrap();
+    assert_eq!(back, a.scenario);
+    assert!(
+        std::fs::read_dir(&dir).unwrap().count() == 1,
+        "no temporary file left"
+    );
+}
+
+#[test]
+fn a_failed_save_leaves_what_was_there() {
+    let dir = temp_dir("failsave");
+    // The target is a non-empty directory: the rename fails.
+    let target = dir.join("taken");
+    std::fs::create_dir_all(target.join("inside")).unwrap();
+    assert!(save_atomic(&target, "x").is_err());
+    assert!(target.join("inside").is_dir());
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        names,
+        vec![std::ffi::OsString::from("taken")],
+        "no temporary file left"
+    );
+    let mut a = app("case1.toml");
+    a.save_path = target;
+    update(&mut a, Action::Save);
+    assert!(a.message.as_ref().unwrap().contains("save failed"));
+}
+
+#[test]
+fn reloading_a_bad_file_keeps_the_scenario_and_says_why() {
+    let dir = temp_dir("reload");
+    let file = dir.join("s.toml");
+    let text = std::fs::read_to_string(path("case1.toml")).unwrap();
+    std::fs::write(&file, &text).unwrap();
+    let s = Scenario::load(&file).unwrap();
+    let mut a = App::new(s.clone(), Some(file.clone())).unwrap();
+    std::fs::write(&file, text.replace("speed_kt = 450.0", "speed_kt = -1.0")).unwrap();
+    update(&mut a, Action::Reload);
+    assert_eq!(a.scenario, s);
+    let m = a.message.clone().unwrap();
+    assert!(
+        m.contains("aircraft.speed_kt") && m.contains("kept the current scenario"),
+        "{m}"
+    );
+    std::fs::write(&file, text.replace("amax_deg = 45.0", "amax_deg = 60.0")).unwrap();
+    update(&mut a, Action::Reload);
+    assert_eq!(a.scenario.limits.amax_deg, 60.0);
+}
+
+#[test]
+fn playback_moves_on_ticks_and_replans_at_the_update() {
+    let mut a = app("update.toml");
+    update(&mut a, Action::TogglePlay);
+    assert!(a.is_animating());
+    update(&mut a, Action::Tick(std::time::Duration::from_secs(10)));
+    let p = a.playback.as_ref().unwrap();
+    assert_eq!(p.sim.now(), 80.0, "10 s at x8");
+    assert_eq!(p.sim.replans().len(), 1);
+    update(&mut a, Action::Tick(std::time::Duration::from_secs(10)));
+    let p = a.playback.as_ref().unwrap();
+    assert_eq!(p.sim.replans().len(), 2, "the update at 120 s replanned");
+    assert!(p.ghost.is_some());
+    assert!(
+        a.events
+            .iter()
+            .any(|e| e.contains("forecast update at 120 s")),
+        "{:?}",
+        a.events
+    );
+    update(&mut a, Action::Scrub(-100.0));
+    assert_eq!(a.playback.as_ref().unwrap().sim.now(), 60.0);
+    update(&mut a, Action::Rewind);
+    assert!(a.playback.is_none());
+}
+
+#[test]
+fn random_scenarios_are_seeded() {
+    let mut a = app("case1.toml");
+    update(&mut a, Action::Random);
+    let first = a.scenario.clone();
+    assert!(a.plan.plan.route.is_some());
+    let mut b = app("case1.toml");
+    update(&mut b, Action::Random);
+    assert_eq!(b.scenario, first, "same seed, same scenario");
+}
+
+#[test]
+fn no_two_bindings_of_a_mode_share_a_key() {
+    for mode in [Mode::Normal, Mode::Inspect, Mode::Help] {
+        let mut seen: Vec<(Key, &str)> = Vec::new();
+        for b in bindings_of(mode) {
+            for k in b.keys {
+                if let Some((_, other)) = seen.iter().find(|(x, _)| x == k) {
+                    panic!(
+                        "{mode:?}: {k:?} is bound to both `{other}` and `{}`",
+                        b.description
+                    );
+                }
+                seen.push((*k, b.description));
+            }
+        }
+    }
+}
+
+/// One action of every kind but the clock's; the match makes the compiler
+/// name any new action this list misses.
+fn every_user_action() -> Vec<Action> {
+    let all = vec![
+        Action::Quit,
+        Action::ToggleHelp,
+        Action::Step,
+        Action::StepMany,
+        Action::StepBack,
+        Action::ToggleRun,
+        Action::RunToEnd,
+        Action::Restart,
+        Action::ToggleSets,
+        Action::HelpScroll(1),
+        Action::Amax(1.0),
+        Action::Dmax(1.0),
+        Action::DmaxToggle,
+        Action::Separation(1.0),
+        Action::TogglePlay,
+        Action::Scrub(1.0),
+        Action::Speed(1.0),
+        Action::Rewind,
+        Action::ToggleInspect,
+        Action::Move(Dir::North),
+        Action::Zoom(true),
+        Action::Fit,
+        Action::SetStart,
+        Action::SetGoal,
+        Action::ToggleCell,
+        Action::Random,
+        Action::Save,
+        Action::Reload,
+    ];
+    for a in &all {
+        match a {
+            Action::Quit
+            | Action::ToggleHelp
+            | Action::Step
+            | Action::StepMany
+            | Action::StepBack
+            | Action::ToggleRun
+            | Action::RunToEnd
+            | Action::Restart
+            | Action::ToggleSets
+            | Action::HelpScroll(_)
+            | Action::Amax(_)
+            | Action::Dmax(_)
+            | Action::DmaxToggle
+            | Action::Separation(_)
+            | Action::TogglePlay
+            | Action::Scrub(_)
+            | Action::Speed(_)
+            | Action::Rewind
+            | Action::ToggleInspect
+            | Action::Move(_)
+            | Action::Zoom(_)
+            | Action::Fit
+            | Action::SetStart
+            | Action::SetGoal
+            | Action::ToggleCell
+            | Action::Random
+            | Action::Save
+            | Action::Reload => {}
+            Action::Tick(_) => unreachable!(),
+        }
+    }
+    all
+}
+
+#[test]
+fn every_action_has_a_described_key_and_shows_in_help() {
+    let mut a = app("case1.toml");
+    keys(&mut a, "?");
+    let help = frame(&a, 120, 40);
+    for action in every_user_action() {
+        let d = std::mem::discriminant(&action);
+        let b = BINDINGS
+            .iter()
+            .find(|b| std::mem::discriminant(&b.action) == d)
+            .unwrap_or_else(|| panic!("{action:?} has no key"));
+        assert!(!b.description.is_empty() && !b.keys.is_empty());
+        let shown = b.description.chars().take(30).collect::<String>();
+        assert!(help.contains(&shown), "help lacks `{shown}`");
+    }
+    // q, Esc and Ctrl-C quit; arrows and hjkl both move.
+    let ctrl_c = Key {
+        code: ratatui::crossterm::event::KeyCode::Char('c'),
+        ctrl: true,
+    };
+    assert_eq!(lookup(Mode::Normal, ctrl_c), Some(Action::Quit));
+    assert_eq!(lookup(Mode::Help, ctrl_c), Some(Action::Quit));
+    for (arrow, letter) in [
+        ("<Left>", "h"),
+        ("<Down>", "j"),
+        ("<Up>", "k"),
+        ("<Right>", "l"),
+    ] {
+        let x = parse_keys(arrow).unwrap()[0];
+        let y = parse_keys(letter).unwrap()[0];
+        assert_eq!(lookup(Mode::Inspect, x), lookup(Mode::Inspect, y));
+    }
+    for q in ["q", "<Esc>"] {
+        assert_eq!(
+            lookup(Mode::Normal, parse_keys(q).unwrap()[0]),
+            Some(Action::Quit)
+        );
+    }
+}
+
+#[test]
+fn the_footer_shows_the_keys_of_the_mode() {
+    let mut a = app("case1.toml");
+    let last = |a: &App| frame(a, 120, 40).lines().last().unwrap().to_string();
+    assert!(last(&a).contains("map") && last(&a).contains("n step"));
+    update(&mut a, Action::ToggleInspect);
+    assert!(last(&a).contains("inspector") && last(&a).contains("g start"));
+    update(&mut a, Action::ToggleHelp);
+    assert!(last(&a).contains("?/Esc close"));
+}
