@@ -133,11 +133,34 @@ fn usage_error(msg: String) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// Loads a scenario file; a Moving AI `.map` loads as a scenario too, with
+/// its gates from the last (longest) query of the `.map.scen` beside it, if
+/// there is one.
 fn load(file: &Path) -> Result<Scenario, ExitCode> {
-    Scenario::load(file).map_err(|e| {
+    let fail = |e: &dyn std::fmt::Display| {
         eprintln!("skyroute: {e}");
         ExitCode::from(2)
-    })
+    };
+    if file.extension().is_some_and(|x| x == "map") {
+        let mut s = crate::movingai::load_map(file).map_err(|e| fail(&e))?;
+        let scen = PathBuf::from(format!("{}.scen", file.display()));
+        if scen.exists() {
+            let queries = crate::movingai::load_scen(&scen).map_err(|e| fail(&e))?;
+            if let Some(q) = queries.iter().rev().find(|q| !q.expects_no_path()) {
+                let g = s.grid;
+                s.aircraft.start = g.centre(crate::movingai::cell_of(&g, q.start_x, q.start_y));
+                s.aircraft.goal = g.centre(crate::movingai::cell_of(&g, q.goal_x, q.goal_y));
+                s.description = Some(format!(
+                    "{} line {}: optimal length {}",
+                    scen.display(),
+                    q.line,
+                    q.optimal
+                ));
+            }
+        }
+        return Ok(s);
+    }
+    Scenario::load(file).map_err(|e| fail(&e))
 }
 
 /// Applies the command-line overrides of the limits to a scenario.

@@ -582,3 +582,50 @@ fn the_footer_shows_the_keys_of_the_mode() {
     update(&mut a, Action::ToggleHelp);
     assert!(last(&a).contains("?/Esc close"));
 }
+
+#[test]
+fn the_readme_lists_every_key() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    for b in BINDINGS {
+        assert!(
+            readme.contains(&format!("| {} |", b.description)),
+            "README.md's keys table lacks `{}` ({})",
+            b.description,
+            b.label
+        );
+    }
+}
+
+#[test]
+fn a_large_map_zoomed_out_shows_its_density_and_pans() {
+    let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/movingai/random512-25-0.map");
+    let s = skyroute::movingai::load_map(&map).unwrap();
+    let mut a = App::new(s, None).unwrap();
+    a.show_timings = false;
+    let f = frame(&a, 120, 40);
+    let map_text: String = f
+        .lines()
+        .skip(1)
+        .take(37)
+        .map(|l| l.split('│').nth(1).unwrap_or(""))
+        .collect();
+    let solid = map_text.chars().filter(|&c| c == '█').count();
+    let total = map_text.chars().count();
+    // 25 % of the cells are blocked, spread evenly: a block of 16 x 8 cells
+    // is mostly free, and is drawn so.
+    assert!(
+        total > 1000 && solid * 4 < total,
+        "{solid} of {total} solid:\n{f}"
+    );
+    assert!(f.contains("512 x 512 cells"));
+    // Zoom in and pan: the view moves, nothing panics.
+    keys(&mut a, "zz");
+    let zoomed = frame(&a, 120, 40);
+    keys(&mut a, "llll");
+    assert_ne!(zoomed, frame(&a, 120, 40));
+    assert!(
+        zoomed.matches('█').count() > solid,
+        "zoomed in, the blocked cells show"
+    );
+}

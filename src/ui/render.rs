@@ -240,6 +240,14 @@ fn trace(app: &App, cells: &[CellId]) -> Vec<CellId> {
     out
 }
 
+/// The layers that fill cells, in rising priority.
+const FILLS: [Layer; 4] = [
+    Layer::Free,
+    Layer::OutsideCorridor,
+    Layer::Weather,
+    Layer::Restricted,
+];
+
 fn render_map(app: &App, look: Look, area: Rect, scale: Scale, buf: &mut Buffer) {
     let g = app.scenario.grid;
     let title = format!(" {} x {} cells of {} nmi ", g.cols, g.rows, g.cell_nmi);
@@ -264,16 +272,29 @@ fn render_map(app: &App, look: Look, area: Rect, scale: Scale, buf: &mut Buffer)
             let c_lo = c0.floor() as u32;
             let c_hi = ((c0 + scale.sx).ceil() as u32).clamp(c_lo + 1, g.cols);
             let r_hi = (r0 + scale.sy as u64).min(g.rows as u64) as u32;
-            let mut best = Layer::Free;
+            // A block of grid cells shows its most common fill (ties go to
+            // the higher layer), or the highest marker in it if higher.
+            let mut marker: Option<Layer> = None;
+            let mut fills = [0u32; FILLS.len()];
             let mut has_cursor = false;
             for rn in r0 as u32..r_hi {
                 let row = g.rows - 1 - rn;
                 for col in c_lo..c_hi {
                     let l = layers[g.id(col, row) as usize];
-                    best = best.max(l);
+                    match FILLS.iter().position(|f| *f == l) {
+                        Some(i) => fills[i] += 1,
+                        None => marker = marker.max(Some(l)),
+                    }
                     has_cursor |= cursor == Some((col, row));
                 }
             }
+            let fill = (0..FILLS.len())
+                .filter(|&i| fills[i] > 0)
+                .max_by_key(|&i| (fills[i], i))
+                .map_or(Layer::Free, |i| FILLS[i]);
+            // Faint markers (airway, search, previous route) stay under an
+            // obstacle fill; the route, gates and aircraft go over it.
+            let best = marker.map_or(fill, |m| m.max(fill));
             // The second column of a cell two columns wide repeats a fill
             // and leaves a point marker alone.
             let second_half = scale.sx < 1.0 && c0.fract() > 0.0;
