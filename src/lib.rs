@@ -9,6 +9,7 @@
 //! - [`moves`]: the 8/16/32 move directions and their cell footprints;
 //! - [`rules`]: the rules a move must obey and the cost of a route;
 //! - [`search`]: the A* stepper over (cell, heading, time slot) states;
+//! - [`queue`]: its open list, a radix heap;
 //! - [`plan`]: one-shot planning and why there is no route;
 //! - [`simulation`]: flying a route and replanning on forecast updates;
 //! - [`random`]: seeded random scenarios.
@@ -54,6 +55,7 @@ pub mod geometry;
 pub mod moves;
 pub mod movingai;
 pub mod plan;
+pub mod queue;
 pub mod random;
 pub mod report;
 pub mod rules;

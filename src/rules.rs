@@ -75,16 +75,17 @@ impl Bits {
 }
 
 /// Everything static about the obstacles, compiled once per scenario and
-/// neighbourhood: cells that are obstacle cells, and for continuous shapes
-/// the (cell, direction) moves that touch one.
+/// neighbourhood: for every cell, a bit per direction saying whether the
+/// move that way touches a static area, and another for static weather, so
+/// that judging a move against them is one load and one bit test.
 #[derive(Debug)]
 pub struct StaticObstacles {
     restricted_cells: Bits,
-    weather_cells: Bits,
-    /// Bit `cell * D + dir`: the move touches a continuous static area.
-    restricted_moves: Option<Bits>,
+    /// `restricted[cell] >> dir & 1`: the move `dir` from `cell` touches a
+    /// static area (an obstacle cell in its footprint, or a shape).
+    restricted: Vec<u32>,
     /// Likewise for static weather (grown by its margin).
-    weather_moves: Option<Bits>,
+    weather: Vec<u32>,
 }
 
 impl StaticObstacles {
@@ -98,8 +99,8 @@ impl StaticObstacles {
         let n = grid.cell_count();
         let mut restricted_cells = Bits::new(n);
         let mut weather_cells = Bits::new(n);
-        let mut restricted_moves = None;
-        let mut weather_moves = None;
+        let mut restricted = vec![0u32; n];
+        let mut weather = vec![0u32; n];
         for shape in areas {
             match shape {
                 Shape::Cells { cells, .. } => {
@@ -107,13 +108,7 @@ impl StaticObstacles {
                         restricted_cells.set(grid.id(c[0], c[1]) as usize);
                     }
                 }
-                other => mark_moves(
-                    grid,
-                    moves,
-                    other,
-                    0.0,
-                    restricted_moves.get_or_insert_with(|| Bits::new(n * moves.len())),
-                ),
+                other => mark_moves(grid, moves, other, 0.0, &mut restricted),
             }
         }
         for w in static_weather {
@@ -123,20 +118,15 @@ impl StaticObstacles {
                         weather_cells.set(grid.id(c[0], c[1]) as usize);
                     }
                 }
-                other => mark_moves(
-                    grid,
-                    moves,
-                    other,
-                    w.margin_nmi,
-                    weather_moves.get_or_insert_with(|| Bits::new(n * moves.len())),
-                ),
+                other => mark_moves(grid, moves, other, w.margin_nmi, &mut weather),
             }
         }
+        mark_cell_moves(grid, moves, &restricted_cells, &mut restricted);
+        mark_cell_moves(grid, moves, &weather_cells, &mut weather);
         StaticObstacles {
             restricted_cells,
-            weather_cells,
-            restricted_moves,
-            weather_moves,
+            restricted,
+            weather,
         }
     }
 
@@ -144,10 +134,48 @@ impl StaticObstacles {
     pub fn is_restricted_cell(&self, cell: CellId) -> bool {
         self.restricted_cells.get(cell as usize)
     }
+
+    /// The static rule the move `dir` from `cell` breaks, if any.
+    #[inline]
+    pub fn blocks(&self, cell: CellId, dir: usize) -> Option<Rule> {
+        if self.restricted[cell as usize] >> dir & 1 == 1 {
+            Some(Rule::Restricted)
+        } else if self.weather[cell as usize] >> dir & 1 == 1 {
+            Some(Rule::Weather)
+        } else {
+            None
+        }
+    }
+}
+
+/// Marks every move whose footprint holds an obstacle cell: for each
+/// obstacle cell and each footprint offset, the move from the cell that
+/// far back (work in proportion to the obstacle cells, not the grid).
+fn mark_cell_moves(grid: &Grid, moves: &Moves, cells: &Bits, masks: &mut [u32]) {
+    for (w, &word) in cells.0.iter().enumerate() {
+        let mut bits = word;
+        while bits != 0 {
+            let x = w * 64 + bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let (cx, cy) = grid.col_row(x as CellId);
+            for (d, m) in moves.moves.iter().enumerate() {
+                for &(fx, fy) in &m.footprint {
+                    let (ox, oy) = (cx as i64 - fx as i64, cy as i64 - fy as i64);
+                    let (Some(origin), Some(_)) = (
+                        grid.checked_id(ox, oy),
+                        grid.checked_id(ox + m.dx as i64, oy + m.dy as i64),
+                    ) else {
+                        continue;
+                    };
+                    masks[origin as usize] |= 1 << d;
+                }
+            }
+        }
+    }
 }
 
 /// Marks every move that passes within `margin` of `shape`.
-fn mark_moves(grid: &Grid, moves: &Moves, shape: &Shape, margin: f64, bits: &mut Bits) {
+fn mark_moves(grid: &Grid, moves: &Moves, shape: &Shape, margin: f64, masks: &mut [u32]) {
     let reach = moves.moves.iter().map(|m| m.len).fold(0.0, f64::max) * grid.cell_nmi;
     let b = shape.bbox().grown(margin + reach + grid.cell_nmi);
     let s = grid.cell_nmi;
@@ -155,7 +183,6 @@ fn mark_moves(grid: &Grid, moves: &Moves, shape: &Shape, margin: f64, bits: &mut
     let r0 = (b.min.y / s).floor().max(0.0) as i64;
     let c1 = ((b.max.x / s).ceil() as i64).min(grid.cols as i64 - 1);
     let r1 = ((b.max.y / s).ceil() as i64).min(grid.rows as i64 - 1);
-    let d = moves.len();
     for r in r0..=r1 {
         for c in c0..=c1 {
             let from = grid.id(c as u32, r as u32);
@@ -165,7 +192,7 @@ fn mark_moves(grid: &Grid, moves: &Moves, shape: &Shape, margin: f64, bits: &mut
                     continue;
                 };
                 if shape.segment_distance(a, grid.centre(to)) <= margin + TOUCH_EPS {
-                    bits.set(from as usize * d + k);
+                    masks[from as usize] |= 1 << k;
                 }
             }
         }
@@ -181,6 +208,55 @@ fn mark_moves(grid: &Grid, moves: &Moves, shape: &Shape, margin: f64, bits: &mut
 pub struct TimeSlots {
     pub step_s: f64,
     pub slots: u32,
+}
+
+/// The moves laid on one grid: for each direction, the change of cell id
+/// and the cell ids its footprint adds to the origin's, so that the hot loop
+/// does no division and no bounds check per footprint cell.
+#[derive(Debug)]
+pub struct MoveTable {
+    pub dx: Vec<i32>,
+    pub dy: Vec<i32>,
+    pub id_delta: Vec<isize>,
+    pub length_nmi: Vec<f64>,
+    foot: Vec<isize>,
+    foot_start: Vec<usize>,
+}
+
+impl MoveTable {
+    fn new(grid: &Grid, moves: &Moves) -> MoveTable {
+        let cols = grid.cols as isize;
+        let mut t = MoveTable {
+            dx: Vec::new(),
+            dy: Vec::new(),
+            id_delta: Vec::new(),
+            length_nmi: Vec::new(),
+            foot: Vec::new(),
+            foot_start: vec![0],
+        };
+        for m in &moves.moves {
+            t.dx.push(m.dx);
+            t.dy.push(m.dy);
+            t.id_delta.push(m.dy as isize * cols + m.dx as isize);
+            t.length_nmi.push(m.len * grid.cell_nmi);
+            t.foot.extend(
+                m.footprint
+                    .iter()
+                    .map(|&(fx, fy)| fy as isize * cols + fx as isize),
+            );
+            t.foot_start.push(t.foot.len());
+        }
+        t
+    }
+
+    /// The ids of the cells the move `dir` from `cell` touches, when its
+    /// target is inside the grid.
+    #[inline]
+    pub fn footprint(&self, cell: CellId, dir: usize) -> impl Iterator<Item = usize> + '_ {
+        self.foot[self.foot_start[dir]..self.foot_start[dir + 1]]
+            .iter()
+            .map(move |&d| (cell as isize + d) as usize)
+    }
 }
 
 /// What a move costs, when it is allowed.
@@ -199,6 +275,7 @@ pub struct MoveCost {
 pub struct Rules {
     pub grid: Grid,
     pub moves: Arc<Moves>,
+    pub table: Arc<MoveTable>,
     obstacles: Arc<StaticObstacles>,
     /// Weather that moves (static weather is compiled into the obstacles).
     pub moving_weather: Arc<[Weather]>,
@@ -250,6 +327,7 @@ impl Rules {
         });
         Rules {
             grid,
+            table: Arc::new(MoveTable::new(&grid, &moves)),
             moves,
             obstacles,
             moving_weather,
@@ -287,10 +365,38 @@ impl Rules {
         point_segment_distance(self.grid.centre(cell), self.reference.0, self.reference.1)
     }
 
-    /// The straight-line distance from a cell to the goal: H(n).
+    /// H(n), a lower bound on the cost from a cell to the goal: the
+    /// straight-line distance, or with 8 directions the octile distance
+    /// (the length of the shortest 8-direction path on an open grid), which
+    /// is tighter and still never more than any route's cost. Both are
+    /// consistent: a move costs at least the drop in H it makes.
     #[inline]
     pub fn heuristic(&self, cell: CellId) -> f64 {
-        (self.grid.centre(cell) - self.grid.centre(self.goal)).norm()
+        let (c, r) = self.grid.col_row(cell);
+        let (gc, gr) = self.grid.col_row(self.goal);
+        self.heuristic_between(c as i64, r as i64, gc as i64, gr as i64)
+    }
+
+    /// [`Rules::heuristic`] from cell `(c, r)` with the goal at `(gc, gr)`,
+    /// for callers that know both (no division).
+    #[inline]
+    pub fn heuristic_between(&self, c: i64, r: i64, gc: i64, gr: i64) -> f64 {
+        let dx = (c - gc).abs() as f64;
+        let dy = (r - gr).abs() as f64;
+        let cells = if self.moves.neighborhood == Neighborhood::N8 {
+            let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
+            (hi - lo) + std::f64::consts::SQRT_2 * lo
+        } else {
+            dx.hypot(dy)
+        };
+        cells * self.grid.cell_nmi
+    }
+
+    /// Whether a node's deviation from the reference route matters (Dmax
+    /// or a deviation weight).
+    #[inline]
+    pub fn deviation_matters(&self) -> bool {
+        self.limits.dmax_nmi.is_some() || self.cost.deviation_weight > 0.0
     }
 
     /// The earliest any route could reach a cell: `t_lb` of [`TimeSlots`].
@@ -329,6 +435,7 @@ impl Rules {
     /// at the start) and left at time `t`. `to` must be `target(cell, dir)`.
     /// Returns the move's cost, or the first rule it breaks, in the order
     /// Amax, Dmax, restricted, weather, separation.
+    #[inline]
     pub fn check(
         &self,
         cell: CellId,
@@ -347,38 +454,20 @@ impl Rules {
         if turn_deg > self.limits.amax_deg + LIMIT_EPS {
             return Err(Rule::Amax);
         }
-        let deviation_nmi = self.deviation(to);
+        let deviation_nmi = if self.deviation_matters() {
+            self.deviation(to)
+        } else {
+            0.0
+        };
         if let Some(dmax) = self.limits.dmax_nmi
             && deviation_nmi > dmax + LIMIT_EPS
         {
             return Err(Rule::Dmax);
         }
-        let m = &self.moves.moves[dir];
-        let d = self.moves.len();
-        let ob = &*self.obstacles;
-        let (c, r) = self.grid.col_row(cell);
-        let footprint = || {
-            m.footprint.iter().map(move |&(fx, fy)| {
-                self.grid
-                    .checked_id(c as i64 + fx as i64, r as i64 + fy as i64)
-                    .expect("a footprint lies between the move's ends") as usize
-            })
-        };
-        let move_bit = cell as usize * d + dir;
-        if footprint().any(|f| ob.restricted_cells.get(f))
-            || ob
-                .restricted_moves
-                .as_ref()
-                .is_some_and(|b| b.get(move_bit))
-        {
-            return Err(Rule::Restricted);
+        if let Some(rule) = self.obstacles.blocks(cell, dir) {
+            return Err(rule);
         }
-        if footprint().any(|f| ob.weather_cells.get(f))
-            || ob.weather_moves.as_ref().is_some_and(|b| b.get(move_bit))
-        {
-            return Err(Rule::Weather);
-        }
-        let length_nmi = m.len * self.grid.cell_nmi;
+        let length_nmi = self.table.length_nmi[dir];
         if self.time.is_some() {
             let a = self.grid.centre(cell);
             let b = self.grid.centre(to);

@@ -25,7 +25,9 @@
 //! kept there are not extended, which is the price of a finite state space.
 //!
 //! # Storage
-//! States live in one flat array indexed by `(cell * D + heading) * slots +
+//! The open list is a radix heap ([`crate::queue`]): A* with a consistent
+//! heuristic takes out F values that never decrease, which is all a radix
+//! heap needs. States live in one flat array indexed by `(cell * D + heading) * slots +
 //! slot`, 16 bytes each (cost, parent, generation stamp), plus the label
 //! times where time is kept. The arrays are allocated zeroed (the pages are
 //! only touched when used) and reused between queries: a generation counter
@@ -33,9 +35,8 @@
 //! nothing.
 
 use crate::airspace::CellId;
+use crate::queue::RadixHeap;
 use crate::rules::{Rule, Rules};
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
 
 /// An index into the state array, or [`START`].
 pub type StateId = u32;
@@ -55,35 +56,6 @@ struct Rec {
     /// `generation << 1 | closed`; a generation other than the current one
     /// means "not reached in this query".
     stamp: u32,
-}
-
-#[derive(Clone, Copy, Debug)]
-struct Entry {
-    f: f64,
-    g: f64,
-    state: StateId,
-}
-
-impl PartialEq for Entry {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == Ordering::Equal
-    }
-}
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Entry {
-    /// The heap is a max-heap: the greatest entry is the one with the least
-    /// f, then the greatest g (deepest first among equals), then the least
-    /// state index (so that the order is fully deterministic).
-    fn cmp(&self, o: &Self) -> Ordering {
-        o.f.total_cmp(&self.f)
-            .then(self.g.total_cmp(&o.g))
-            .then(o.state.cmp(&self.state))
-    }
 }
 
 /// What happened to one move of an expanded state.
@@ -198,11 +170,15 @@ pub struct Search {
     slots: usize,
     recs: Vec<Rec>,
     times: Vec<f64>,
-    heap: BinaryHeap<Entry>,
+    /// The open list: F, and the label's G with the state (an entry whose
+    /// G is no longer the state's is stale and skipped).
+    heap: RadixHeap<(f64, StateId)>,
     generation: u32,
     status: Status,
     stats: Stats,
     last: Expansion,
+    /// Whether `step` records each move's outcome in `last`.
+    record: bool,
 }
 
 impl Search {
@@ -215,11 +191,12 @@ impl Search {
             slots: 0,
             recs: Vec::new(),
             times: Vec::new(),
-            heap: BinaryHeap::new(),
+            heap: RadixHeap::new(),
             generation: 0,
             status: Status::NotStarted,
             stats: Stats::default(),
             last: Expansion::default(),
+            record: true,
         };
         s.reset(rules)?;
         Ok(s)
@@ -293,11 +270,11 @@ impl Search {
     pub fn open_states(&self) -> impl Iterator<Item = StateId> + '_ {
         self.heap
             .iter()
-            .filter(|e| {
-                let r = &self.recs[e.state as usize];
-                r.stamp >> 1 == self.generation && r.stamp & 1 == 0 && r.g == e.g
+            .filter(|(_, (g, state))| {
+                let r = &self.recs[*state as usize];
+                r.stamp >> 1 == self.generation && r.stamp & 1 == 0 && r.g == *g
             })
-            .map(|e| e.state)
+            .map(|(_, (_, state))| *state)
     }
 
     /// How many states each cell has (headings times slots); the states of
@@ -308,19 +285,19 @@ impl Search {
 
     /// `(cell, heading, slot)` of a state; the start is its cell with no
     /// heading. The heading is `None` where the search drops headings.
+    #[inline]
     pub fn decode(&self, state: StateId) -> (CellId, Option<usize>, usize) {
         if state == START {
             return (self.rules.start, None, 0);
+        }
+        if self.headings == 1 && self.slots == 1 {
+            return (state, None, 0);
         }
         let s = state as usize;
         let slot = s % self.slots;
         let hd = (s / self.slots) % self.headings;
         let cell = (s / self.slots / self.headings) as CellId;
         (cell, (self.headings > 1).then_some(hd), slot)
-    }
-
-    fn encode(&self, cell: CellId, heading: usize, slot: usize) -> StateId {
-        ((cell as usize * self.headings + heading) * self.slots + slot) as StateId
     }
 
     /// Whether a state has been reached in this query, and if so whether it
@@ -386,19 +363,19 @@ impl Search {
             }
             Status::Running => {}
         }
-        while let Some(e) = self.heap.pop() {
-            let r = self.recs[e.state as usize];
-            if r.stamp & 1 == 1 || r.g != e.g {
+        while let Some((_, (g, state))) = self.heap.pop() {
+            let r = self.recs[state as usize];
+            if r.stamp & 1 == 1 || r.g != g {
                 continue; // expanded already, or a stale entry
             }
-            let (cell, heading, _) = self.decode(e.state);
+            let (cell, heading, _) = self.decode(state);
             if cell == self.rules.goal {
-                self.status = Status::Found(e.state);
+                self.status = Status::Found(state);
                 return Step::Found;
             }
-            self.recs[e.state as usize].stamp |= 1;
-            let t = self.time_of(e.state);
-            self.expand(e.state, cell, heading, r.g, t);
+            self.recs[state as usize].stamp |= 1;
+            let t = self.time_of(state);
+            self.expand(state, cell, heading, r.g, t);
             return Step::Expanded(&self.last);
         }
         self.status = Status::Exhausted;
@@ -406,66 +383,90 @@ impl Search {
     }
 
     fn expand(&mut self, state: StateId, cell: CellId, heading: Option<usize>, g: f64, t: f64) {
-        self.stats.expanded += 1;
-        self.last.state = state;
-        self.last.cell = cell;
-        self.last.g = g;
-        self.last.h = self.h(cell);
-        self.last.t = t;
-        self.last.successors.clear();
+        let h_here = self.h(cell);
+        let Search {
+            rules,
+            dijkstra,
+            headings,
+            slots,
+            recs,
+            times,
+            heap,
+            generation,
+            stats,
+            last,
+            record,
+            ..
+        } = self;
+        let (headings, slots, generation, record) = (*headings, *slots, *generation, *record);
+        stats.expanded += 1;
+        last.state = state;
+        last.cell = cell;
+        last.g = g;
+        last.h = h_here;
+        last.t = t;
+        last.successors.clear();
         // Where headings are dropped, the start has no heading either and
         // every move is free to take; the initial heading still limits the
         // first move, which the rules check with `incoming = None`.
         let incoming = if state == START { None } else { heading };
-        let timed = self.rules.time;
-        let speed = self.rules.speed_nmi_s();
-        for dir in 0..self.rules.moves.len() {
-            let Some(to) = self.rules.target(cell, dir) else {
+        let timed = rules.time;
+        let speed = rules.speed_nmi_s();
+        let (c, r) = rules.grid.col_row(cell);
+        let (cols, rows) = (rules.grid.cols as i64, rules.grid.rows as i64);
+        let table = &*rules.table;
+        let (gc, gr) = rules.grid.col_row(rules.goal);
+        let goal = (gc as i64, gr as i64);
+        for dir in 0..table.dx.len() {
+            let (nc, nr) = (
+                c as i64 + table.dx[dir] as i64,
+                r as i64 + table.dy[dir] as i64,
+            );
+            if nc < 0 || nr < 0 || nc >= cols || nr >= rows {
                 continue;
-            };
-            let outcome = match self.rules.check(cell, incoming, dir, to, t) {
+            }
+            let to = (cell as isize + table.id_delta[dir]) as CellId;
+            let outcome = match rules.check(cell, incoming, dir, to, t) {
                 Err(rule) => {
-                    self.stats.rejected[rule as usize] += 1;
+                    stats.rejected[rule as usize] += 1;
                     Outcome::Rejected(rule)
                 }
                 Ok(m) => {
                     let g2 = g + m.cost;
-                    let heading2 = if self.headings > 1 { dir } else { 0 };
+                    let heading2 = if headings > 1 { dir } else { 0 };
                     let (t2, slot) = match timed {
                         Some(ts) => {
                             let t2 = t + m.length_nmi / speed;
-                            let rel = (t2 - self.rules.earliest_arrival(to)) / ts.step_s;
+                            let rel = (t2 - rules.earliest_arrival(to)) / ts.step_s;
                             let slot = (rel.max(0.0) as usize).min(ts.slots as usize - 1);
                             (t2, slot)
                         }
                         None => (f64::NAN, 0),
                     };
-                    let id = self.encode(to, heading2, slot);
-                    let gen2 = self.generation << 1;
-                    let r = &mut self.recs[id as usize];
-                    let fresh = r.stamp >> 1 != self.generation;
-                    let better = fresh
-                        || (r.stamp & 1 == 0
-                            && (g2 < r.g
-                                || (g2 == r.g && timed.is_some() && t2 < self.times[id as usize])));
-                    if !fresh && r.stamp & 1 == 1 {
+                    let id = ((to as usize * headings + heading2) * slots + slot) as StateId;
+                    let rec = &mut recs[id as usize];
+                    let fresh = rec.stamp >> 1 != generation;
+                    if !fresh && rec.stamp & 1 == 1 {
                         Outcome::Closed(id)
-                    } else if better {
-                        *r = Rec {
+                    } else if fresh
+                        || g2 < rec.g
+                        || (g2 == rec.g && timed.is_some() && t2 < times[id as usize])
+                    {
+                        *rec = Rec {
                             g: g2,
                             parent: state,
-                            stamp: gen2,
+                            stamp: generation << 1,
                         };
                         if timed.is_some() {
-                            self.times[id as usize] = t2;
+                            times[id as usize] = t2;
                         }
-                        let f = g2 + self.h(to);
-                        self.heap.push(Entry {
-                            f,
-                            g: g2,
-                            state: id,
-                        });
-                        self.stats.pushed += 1;
+                        let h = if *dijkstra {
+                            0.0
+                        } else {
+                            rules.heuristic_between(nc, nr, goal.0, goal.1)
+                        };
+                        heap.push(g2 + h, (g2, id));
+                        stats.pushed += 1;
                         if fresh {
                             Outcome::Opened(id)
                         } else {
@@ -476,18 +477,23 @@ impl Search {
                     }
                 }
             };
-            self.last.successors.push(Successor {
-                dir: dir as u8,
-                to,
-                outcome,
-            });
+            if record {
+                last.successors.push(Successor {
+                    dir: dir as u8,
+                    to,
+                    outcome,
+                });
+            }
         }
-        self.stats.max_open = self.stats.max_open.max(self.heap.len());
+        stats.max_open = stats.max_open.max(heap.len());
     }
 
-    /// Runs the search to the end: the route, if there is one.
+    /// Runs the search to the end: the route, if there is one. It is
+    /// [`Search::step`] in a loop, without recording each move's outcome.
     pub fn run(&mut self) -> Option<Route> {
+        self.record = false;
         while let Step::Expanded(_) = self.step() {}
+        self.record = true;
         self.route()
     }
 
