@@ -387,7 +387,7 @@ impl Rules {
             let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
             (hi - lo) + std::f64::consts::SQRT_2 * lo
         } else {
-            dx.hypot(dy)
+            (dx * dx + dy * dy).sqrt()
         };
         cells * self.grid.cell_nmi
     }
@@ -402,8 +402,13 @@ impl Rules {
     /// The earliest any route could reach a cell: `t_lb` of [`TimeSlots`].
     #[inline]
     pub fn earliest_arrival(&self, cell: CellId) -> f64 {
-        self.t0
-            + (self.grid.centre(cell) - self.grid.centre(self.start)).norm() / self.speed_nmi_s()
+        self.earliest_arrival_at(self.grid.centre(cell))
+    }
+
+    /// [`Rules::earliest_arrival`] at a cell centre `p`.
+    #[inline]
+    pub fn earliest_arrival_at(&self, p: Vec2) -> f64 {
+        self.t0 + (p - self.grid.centre(self.start)).norm() / self.speed_nmi_s()
     }
 
     /// The turn in degrees for move `dir` after move `incoming`, or after the
@@ -435,7 +440,6 @@ impl Rules {
     /// at the start) and left at time `t`. `to` must be `target(cell, dir)`.
     /// Returns the move's cost, or the first rule it breaks, in the order
     /// Amax, Dmax, restricted, weather, separation.
-    #[inline]
     pub fn check(
         &self,
         cell: CellId,
@@ -444,8 +448,23 @@ impl Rules {
         to: CellId,
         t: f64,
     ) -> Result<MoveCost, Rule> {
-        // Where the heading does not matter every turn is free and costs
-        // nothing (and the search does not know the incoming heading).
+        let (a, b) = (self.grid.centre(cell), self.grid.centre(to));
+        self.check_at(cell, a, incoming, dir, b, t)
+    }
+
+    /// [`Rules::check`] for a caller that knows the centres `a` of `cell`
+    /// and `b` of its target (the search's inner loop, which saves the
+    /// divisions).
+    #[inline]
+    pub fn check_at(
+        &self,
+        cell: CellId,
+        a: Vec2,
+        incoming: Option<usize>,
+        dir: usize,
+        b: Vec2,
+        t: f64,
+    ) -> Result<MoveCost, Rule> {
         let turn_deg = if self.heading_matters() {
             self.turn(incoming, dir)
         } else {
@@ -455,7 +474,7 @@ impl Rules {
             return Err(Rule::Amax);
         }
         let deviation_nmi = if self.deviation_matters() {
-            self.deviation(to)
+            point_segment_distance(b, self.reference.0, self.reference.1)
         } else {
             0.0
         };
@@ -469,8 +488,6 @@ impl Rules {
         }
         let length_nmi = self.table.length_nmi[dir];
         if self.time.is_some() {
-            let a = self.grid.centre(cell);
-            let b = self.grid.centre(to);
             let tb = t + length_nmi / self.speed_nmi_s();
             if self
                 .moving_weather

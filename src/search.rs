@@ -35,6 +35,7 @@
 //! nothing.
 
 use crate::airspace::CellId;
+use crate::geometry::v2;
 use crate::queue::RadixHeap;
 use crate::rules::{Rule, Rules};
 
@@ -412,11 +413,17 @@ impl Search {
         let incoming = if state == START { None } else { heading };
         let timed = rules.time;
         let speed = rules.speed_nmi_s();
+        // For the time slot: t_lb(cell) = t0 + |centre - start| / speed.
+        let start_centre = rules.grid.centre(rules.start);
+        let inv_speed = 1.0 / speed;
+        let inv_step = timed.map_or(0.0, |ts| 1.0 / ts.step_s);
         let (c, r) = rules.grid.col_row(cell);
         let (cols, rows) = (rules.grid.cols as i64, rules.grid.rows as i64);
         let table = &*rules.table;
         let (gc, gr) = rules.grid.col_row(rules.goal);
         let goal = (gc as i64, gr as i64);
+        let cell_nmi = rules.grid.cell_nmi;
+        let a = v2((c as f64 + 0.5) * cell_nmi, (r as f64 + 0.5) * cell_nmi);
         for dir in 0..table.dx.len() {
             let (nc, nr) = (
                 c as i64 + table.dx[dir] as i64,
@@ -426,7 +433,8 @@ impl Search {
                 continue;
             }
             let to = (cell as isize + table.id_delta[dir]) as CellId;
-            let outcome = match rules.check(cell, incoming, dir, to, t) {
+            let b = v2((nc as f64 + 0.5) * cell_nmi, (nr as f64 + 0.5) * cell_nmi);
+            let outcome = match rules.check_at(cell, a, incoming, dir, b, t) {
                 Err(rule) => {
                     stats.rejected[rule as usize] += 1;
                     Outcome::Rejected(rule)
@@ -437,7 +445,8 @@ impl Search {
                     let (t2, slot) = match timed {
                         Some(ts) => {
                             let t2 = t + m.length_nmi / speed;
-                            let rel = (t2 - rules.earliest_arrival(to)) / ts.step_s;
+                            let t_lb = rules.t0 + (b - start_centre).norm() * inv_speed;
+                            let rel = (t2 - t_lb) * inv_step;
                             let slot = (rel.max(0.0) as usize).min(ts.slots as usize - 1);
                             (t2, slot)
                         }

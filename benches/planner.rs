@@ -1,0 +1,412 @@
+//! Benchmarks: skyroute's planner side by side with the `pathfinding`
+//! crate's `astar` on the same problems, in the same run.
+//!
+//! - `movingai/*`: the Moving AI maps in `../shared/movingai/` (8 moves, no
+//!   corner cutting), a fixed sample of each map's queries. The peer gets
+//!   its best setup: `usize` cell ids, fixed-point `u64` costs (1e6 per
+//!   cell), the octile heuristic (rounded down, so still admissible), and
+//!   successors as an iterator over a fixed array (no allocation).
+//! - `headings/*`: 256 x 256 and 1024 x 1024 grids with 20 % random
+//!   restricted cells (fixed seeds), 16 directions, Amax 45, a Dmax
+//!   corridor, turn and deviation weights; the peer searches the same
+//!   (cell, heading) states with the same successor function
+//!   (`Rules::check`) and costs (fixed-point, 1e9 per nmi).
+//! - `traffic/*`: one full replan of the paper's case 1, and of a 30 x 30
+//!   case with 20 crossing aircraft and moving weather, as a hotkey does.
+//! - `render/*`: one frame of the TUI at 120 x 40 into a TestBackend.
+//!
+//! Every benchmark first checks its answers (the optimal lengths, the same
+//! cost as the peer) and panics on any mismatch. Before the timed runs it
+//! prints a table of expansions per query, ns per expansion and the ratio
+//! to the peer, from its own median-of-runs timing.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use pathfinding::prelude::astar;
+use skyroute::movingai::{self, Query, Runner};
+use skyroute::rules::Rules;
+use skyroute::scenario::Scenario;
+use skyroute::search::Search;
+use std::cell::Cell;
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+fn shared(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/movingai")
+        .join(name)
+}
+
+/// Median wall time of `runs` calls of `f`.
+fn median(runs: usize, mut f: impl FnMut()) -> Duration {
+    let mut t: Vec<Duration> = (0..runs)
+        .map(|_| {
+            let s = Instant::now();
+            f();
+            s.elapsed()
+        })
+        .collect();
+    t.sort();
+    t[runs / 2]
+}
+
+fn report(bench: &str, who: &str, per_query: Duration, expansions: f64, peer: Option<Duration>) {
+    let ns = per_query.as_nanos() as f64 / expansions.max(1.0);
+    let ratio = peer.map_or(String::new(), |p| {
+        format!(
+            "  {:.2}x faster than pathfinding",
+            p.as_secs_f64() / per_query.as_secs_f64()
+        )
+    });
+    eprintln!(
+        "{bench:<28} {who:<12} {:>10.3} ms/query {:>10.0} exp/query {:>7.1} ns/exp {:>6.1} M exp/s{ratio}",
+        per_query.as_secs_f64() * 1e3,
+        expansions,
+        ns,
+        1e3 / ns
+    );
+}
+
+// ---------------------------------------------------------------------------
+// Moving AI maps.
+
+const SCALE_MAI: f64 = 1e6;
+const STRAIGHT: u64 = 1_000_000;
+const DIAGONAL: u64 = 1_414_214; // sqrt(2) * 1e6, rounded up
+const DIAGONAL_H: u64 = 1_414_213; // rounded down, for the heuristic
+
+struct MaiGrid {
+    w: usize,
+    h: usize,
+    free: Vec<bool>,
+}
+
+impl MaiGrid {
+    fn of(runner: &Runner) -> MaiGrid {
+        let g = runner.grid();
+        let (w, h) = (g.cols as usize, g.rows as usize);
+        let free = (0..w * h)
+            .map(|i| !runner.is_blocked((i % w) as u32, (i / w) as u32))
+            .collect();
+        MaiGrid { w, h, free }
+    }
+
+    fn successors(&self, n: usize) -> impl Iterator<Item = (usize, u64)> + '_ {
+        const D: [(i64, i64); 8] = [
+            (0, -1),
+            (1, -1),
+            (1, 0),
+            (1, 1),
+            (0, 1),
+            (-1, 1),
+            (-1, 0),
+            (-1, -1),
+        ];
+        let (x, y) = ((n % self.w) as i64, (n / self.w) as i64);
+        let free = move |x: i64, y: i64| {
+            x >= 0
+                && y >= 0
+                && (x as usize) < self.w
+                && (y as usize) < self.h
+                && self.free[y as usize * self.w + x as usize]
+        };
+        D.into_iter().filter_map(move |(dx, dy)| {
+            let (nx, ny) = (x + dx, y + dy);
+            if !free(nx, ny) {
+                return None;
+            }
+            if dx != 0 && dy != 0 {
+                // No corner cutting.
+                if !free(x + dx, y) || !free(x, y + dy) {
+                    return None;
+                }
+                Some((ny as usize * self.w + nx as usize, DIAGONAL))
+            } else {
+                Some((ny as usize * self.w + nx as usize, STRAIGHT))
+            }
+        })
+    }
+
+    fn octile(&self, a: usize, b: usize) -> u64 {
+        let dx = ((a % self.w) as i64 - (b % self.w) as i64).unsigned_abs();
+        let dy = ((a / self.w) as i64 - (b / self.w) as i64).unsigned_abs();
+        let (lo, hi) = (dx.min(dy), dx.max(dy));
+        (hi - lo) * STRAIGHT + lo * DIAGONAL_H
+    }
+
+    /// The peer's length for a query, and its expansions.
+    fn peer(&self, q: &Query) -> (Option<f64>, u64) {
+        let (s, g) = (
+            q.start_y as usize * self.w + q.start_x as usize,
+            q.goal_y as usize * self.w + q.goal_x as usize,
+        );
+        let expanded = Cell::new(0u64);
+        let r = astar(
+            &s,
+            |&n| {
+                expanded.set(expanded.get() + 1);
+                self.successors(n)
+            },
+            |&n| self.octile(n, g),
+            |&n| n == g,
+        );
+        (r.map(|(_, c)| c as f64 / SCALE_MAI), expanded.get())
+    }
+}
+
+fn movingai_bench(c: &mut Criterion, map: &str, every: usize) {
+    let scenario = movingai::load_map(&shared(&format!("{map}.map"))).expect("map");
+    let queries: Vec<Query> = movingai::load_scen(&shared(&format!("{map}.map.scen")))
+        .expect("scen")
+        .into_iter()
+        .step_by(every)
+        .filter(|q| !q.expects_no_path())
+        .collect();
+    let mut runner = Runner::new(&scenario, false).expect("runner");
+    let grid = MaiGrid::of(&runner);
+    // Both must give the optimal lengths.
+    let (mut ours, mut theirs) = (0u64, 0u64);
+    for q in &queries {
+        let r = runner.run(q).expect("query fits the map");
+        assert!(r.ok, "skyroute: {}", r.describe(map));
+        ours += r.expanded;
+        let (len, exp) = grid.peer(q);
+        let len = len.expect("the peer finds a route");
+        assert!(
+            movingai::within_tolerance(q.optimal, len),
+            "pathfinding on {map} line {}: {len} vs {}",
+            q.line,
+            q.optimal
+        );
+        theirs += exp;
+    }
+    let n = queries.len() as u32;
+    let t_peer = median(5, || {
+        for q in &queries {
+            black_box(grid.peer(q));
+        }
+    }) / n;
+    let t_ours = median(5, || {
+        for q in &queries {
+            black_box(runner.run(q).unwrap());
+        }
+    }) / n;
+    let name = format!("movingai/{map} ({} q)", queries.len());
+    report(&name, "pathfinding", t_peer, theirs as f64 / n as f64, None);
+    report(
+        &name,
+        "skyroute",
+        t_ours,
+        ours as f64 / n as f64,
+        Some(t_peer),
+    );
+    let mut g = c.benchmark_group(format!("movingai/{map}"));
+    g.sample_size(10);
+    g.bench_function("skyroute", |b| {
+        b.iter(|| {
+            for q in &queries {
+                black_box(runner.run(q).unwrap());
+            }
+        })
+    });
+    g.bench_function("pathfinding", |b| {
+        b.iter(|| {
+            for q in &queries {
+                black_box(grid.peer(q));
+            }
+        })
+    });
+    g.finish();
+}
+
+fn movingai_all(c: &mut Criterion) {
+    for (map, every) in [
+        ("arena", 1),
+        ("rmtst01", 1),
+        ("random512-25-0", 5),
+        ("brc202d", 50),
+        ("maze512-4-0", 500),
+    ] {
+        movingai_bench(c, map, every);
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Headings: Amax, Dmax and the turn and deviation weights.
+
+const SCALE_H: f64 = 1e9;
+
+fn headings_scenario(n: u32, seed: u64) -> Scenario {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let mid = n / 2;
+    let mut cells = Vec::new();
+    for r in 0..n {
+        for c in 0..n {
+            let near_gate = (c < 3 || c + 3 >= n) && r.abs_diff(mid) < 3;
+            if !near_gate && rng.random_bool(0.2) {
+                cells.push(format!("[{c}, {r}]"));
+            }
+        }
+    }
+    let text = format!(
+        "name = \"headings {n}\"\n[grid]\ncols = {n}\nrows = {n}\ncell_nmi = 1.0\n\
+         [aircraft]\nstart = [0.5, {m}.5]\ngoal = [{e}.5, {m}.5]\nspeed_kt = 450.0\n\
+         [limits]\namax_deg = 45.0\ndmax_nmi = {d}.0\n\
+         [cost]\nturn_weight = 0.01\ndeviation_weight = 0.02\n\
+         [search]\nneighborhood = 16\n\
+         [[restricted]]\nname = \"random\"\ncells = [{cells}]\n",
+        m = mid,
+        e = n - 1,
+        d = n / 8,
+        cells = cells.join(", ")
+    );
+    Scenario::from_toml("headings", &text).expect("the headings scenario is valid")
+}
+
+/// The peer over the same (cell, heading) states and successor function.
+fn headings_peer(rules: &Rules) -> (Option<f64>, u64) {
+    // A state: the cell and the index of the move that reached it (D for
+    // the start, which has none).
+    let d = rules.moves.len() as u8;
+    let expanded = Cell::new(0u64);
+    let r = astar(
+        &(rules.start, d),
+        |&(cell, incoming)| {
+            expanded.set(expanded.get() + 1);
+            let incoming = (incoming < d).then_some(incoming as usize);
+            (0..d as usize).filter_map(move |dir| {
+                let to = rules.target(cell, dir)?;
+                let m = rules.check(cell, incoming, dir, to, 0.0).ok()?;
+                Some(((to, dir as u8), (m.cost * SCALE_H).round() as u64))
+            })
+        },
+        |&(cell, _)| (rules.heuristic(cell) * SCALE_H).floor() as u64,
+        |&(cell, _)| cell == rules.goal,
+    );
+    (r.map(|(_, c)| c as f64 / SCALE_H), expanded.get())
+}
+
+fn headings_all(c: &mut Criterion) {
+    for (n, seed) in [(256u32, 1u64), (1024, 2)] {
+        let s = headings_scenario(n, seed);
+        let rules = Rules::for_scenario(&s);
+        let mut search = Search::new(rules.clone(), false).expect("search");
+        let ours = search.run().expect("a route");
+        let our_exp = search.stats().expanded;
+        let (peer_cost, peer_exp) = headings_peer(&rules);
+        let peer_cost = peer_cost.expect("the peer finds a route");
+        assert!(
+            (ours.cost - peer_cost).abs() <= 1e-6 * ours.cost.max(1.0),
+            "headings {n}: skyroute {} vs pathfinding {peer_cost}",
+            ours.cost
+        );
+        let runs = if n > 300 { 3 } else { 5 };
+        let t_peer = median(runs, || {
+            black_box(headings_peer(&rules));
+        });
+        let t_ours = median(runs, || {
+            search.reset(rules.clone()).unwrap();
+            black_box(search.run());
+        });
+        let name = format!("headings/{n}x{n}");
+        report(&name, "pathfinding", t_peer, peer_exp as f64, None);
+        report(&name, "skyroute", t_ours, our_exp as f64, Some(t_peer));
+        let mut g = c.benchmark_group(name);
+        g.sample_size(10);
+        g.bench_function("skyroute", |b| {
+            b.iter(|| {
+                search.reset(rules.clone()).unwrap();
+                black_box(search.run())
+            })
+        });
+        g.bench_function("pathfinding", |b| {
+            b.iter(|| black_box(headings_peer(&rules)))
+        });
+        g.finish();
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Traffic: a full replan, as a hotkey does.
+
+fn crowded() -> Scenario {
+    let spec = skyroute::random::RandomSpec {
+        seed: 20,
+        cols: 30,
+        rows: 30,
+        restricted: 3,
+        weather: 3,
+        traffic: 20,
+    };
+    skyroute::random::random_scenario(&spec).expect("a crowded scenario with a route")
+}
+
+fn traffic_all(c: &mut Criterion) {
+    let case1 = Scenario::from_toml("case1", skyroute::scenario::CASE1_TOML).unwrap();
+    for (name, s) in [("traffic/case1", case1), ("traffic/20-aircraft", crowded())] {
+        let rules = Rules::for_scenario(&s);
+        let mut search = Search::new(rules.clone(), false).expect("search");
+        assert!(search.run().is_some(), "{name} has a route");
+        let exp = search.stats().expanded;
+        let t = median(21, || {
+            search.reset(rules.clone()).unwrap();
+            black_box(search.run());
+        });
+        report(name, "skyroute", t, exp as f64, None);
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                search.reset(rules.clone()).unwrap();
+                black_box(search.run())
+            })
+        });
+    }
+}
+
+// ---------------------------------------------------------------------------
+// Render.
+
+fn render_all(c: &mut Criterion) {
+    use ratatui::{Terminal, backend::TestBackend};
+    use skyroute::ui::{
+        app::App,
+        render::{Look, render},
+        theme::ColorMode,
+    };
+    let s = Scenario::from_toml("case1", skyroute::scenario::CASE1_TOML).unwrap();
+    let app = App::new(s, None).unwrap();
+    let look = Look {
+        ascii: false,
+        color: ColorMode::True,
+    };
+    let mut term = Terminal::new(TestBackend::new(120, 40)).unwrap();
+    let t = median(51, || {
+        term.draw(|f| render(&app, look, f.area(), f.buffer_mut()))
+            .unwrap();
+    });
+    eprintln!(
+        "{:<28} {:<12} {:>10.3} ms/frame",
+        "render/case1 120x40",
+        "skyroute",
+        t.as_secs_f64() * 1e3
+    );
+    c.bench_function("render/case1 120x40", |b| {
+        b.iter(|| {
+            term.draw(|f| render(&app, look, f.area(), f.buffer_mut()))
+                .unwrap();
+        })
+    });
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2))
+}
+
+criterion_group! {
+    name = benches;
+    config = config();
+    targets = movingai_all, headings_all, traffic_all, render_all
+}
+criterion_main!(benches);
