@@ -133,34 +133,12 @@ fn usage_error(msg: String) -> ExitCode {
     ExitCode::from(2)
 }
 
-/// Loads a scenario file; a Moving AI `.map` loads as a scenario too, with
-/// its gates from the last (longest) query of the `.map.scen` beside it, if
-/// there is one.
+/// Loads a scenario file (TOML, or a Moving AI map), printing the error.
 fn load(file: &Path) -> Result<Scenario, ExitCode> {
-    let fail = |e: &dyn std::fmt::Display| {
+    Scenario::open(file).map_err(|e| {
         eprintln!("skyroute: {e}");
         ExitCode::from(2)
-    };
-    if file.extension().is_some_and(|x| x == "map") {
-        let mut s = crate::movingai::load_map(file).map_err(|e| fail(&e))?;
-        let scen = PathBuf::from(format!("{}.scen", file.display()));
-        if scen.exists() {
-            let queries = crate::movingai::load_scen(&scen).map_err(|e| fail(&e))?;
-            if let Some(q) = queries.iter().rev().find(|q| !q.expects_no_path()) {
-                let g = s.grid;
-                s.aircraft.start = g.centre(crate::movingai::cell_of(&g, q.start_x, q.start_y));
-                s.aircraft.goal = g.centre(crate::movingai::cell_of(&g, q.goal_x, q.goal_y));
-                s.description = Some(format!(
-                    "{} line {}: optimal length {}",
-                    scen.display(),
-                    q.line,
-                    q.optimal
-                ));
-            }
-        }
-        return Ok(s);
-    }
-    Scenario::load(file).map_err(|e| fail(&e))
+    })
 }
 
 /// Applies the command-line overrides of the limits to a scenario.
@@ -250,6 +228,10 @@ fn run_tui(args: TuiArgs) -> ExitCode {
     };
     if let Some(p) = args.save {
         app.save_path = p;
+    }
+    if let Some(seed) = args.random {
+        // R goes on to the next seed from here.
+        app.seed = seed;
     }
     let look = Look {
         ascii: args.ascii,

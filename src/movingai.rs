@@ -133,6 +133,29 @@ pub fn load_map(path: &Path) -> Result<Scenario, Error> {
     Ok(s)
 }
 
+/// Reads a `.map` file as a scenario, with its gates from the last (the
+/// longest) query of the `.map.scen` beside it that has a path, if there is
+/// one (else both gates on the first free cell).
+pub fn load_map_with_gates(path: &Path) -> Result<Scenario, Error> {
+    let mut s = load_map(path)?;
+    let scen = PathBuf::from(format!("{}.scen", path.display()));
+    if scen.exists() {
+        let queries = load_scen(&scen)?;
+        if let Some(q) = queries.iter().rev().find(|q| !q.expects_no_path()) {
+            let g = s.grid;
+            s.aircraft.start = g.centre(cell_of(&g, q.start_x, q.start_y));
+            s.aircraft.goal = g.centre(cell_of(&g, q.goal_x, q.goal_y));
+            s.description = Some(format!(
+                "{} line {}: optimal length {}",
+                scen.display(),
+                q.line,
+                q.optimal
+            ));
+        }
+    }
+    Ok(s)
+}
+
 /// Reads the text of a `.map` file (`file` names it in errors, and names
 /// the scenario) into a scenario: 1 nmi cells, the blocked cells as one
 /// restricted area named `map`, 8 directions, Amax = 180, no Dmax, no turn

@@ -183,8 +183,11 @@ pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
                 let _ = writeln!(
                     s,
                     "  separation: {}",
-                    x.separation_nmi
-                        .map_or("none works".into(), |d| format!("{d:.2} nmi or less"))
+                    match x.separation_nmi {
+                        Some(d) => format!("{d:.2} nmi or less"),
+                        None if rules.traffic.is_empty() => "n/a (no traffic)".into(),
+                        None => "none works".into(),
+                    }
                 );
             }
         }

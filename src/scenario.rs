@@ -112,6 +112,16 @@ impl Scenario {
         0.5 * cell_nmi / speed_kt * 3600.0
     }
 
+    /// Opens any scenario file: TOML, or a Moving AI `.map` (see
+    /// [`crate::movingai::load_map_with_gates`]). The error says where.
+    pub fn open(path: &Path) -> Result<Scenario, String> {
+        if path.extension().is_some_and(|x| x == "map") {
+            crate::movingai::load_map_with_gates(path).map_err(|e| e.to_string())
+        } else {
+            Scenario::load(path).map_err(|e| e.to_string())
+        }
+    }
+
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, LoadError> {
         let name = path.display().to_string();

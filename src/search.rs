@@ -204,7 +204,9 @@ impl Search {
     }
 
     /// Starts a new query, keeping the buffers when they are big enough.
-    pub fn reset(&mut self, rules: Rules) -> Result<(), SetupError> {
+    /// The number of states a query needs (cells x headings x slots), or
+    /// why it cannot be searched; [`Search::reset`] checks this first.
+    pub fn states_needed(rules: &Rules) -> Result<(usize, usize, usize), SetupError> {
         let headings = if rules.heading_matters() {
             rules.moves.len()
         } else {
@@ -218,6 +220,11 @@ impl Search {
                 max: MAX_STATES,
             });
         }
+        Ok((states, headings, slots))
+    }
+
+    pub fn reset(&mut self, rules: Rules) -> Result<(), SetupError> {
+        let (states, headings, slots) = Search::states_needed(&rules)?;
         let timed = rules.time.is_some();
         self.rules = rules;
         self.headings = headings;

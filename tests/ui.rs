@@ -629,3 +629,89 @@ fn a_large_map_zoomed_out_shows_its_density_and_pans() {
         "zoomed in, the blocked cells show"
     );
 }
+
+#[test]
+fn a_scenario_too_big_to_search_is_refused_and_the_current_one_kept() {
+    let mut a = app("case1.toml");
+    let before = a.scenario.clone();
+    let big = Scenario::from_toml(
+        "big",
+        "name = \"big\"\n[grid]\ncols = 363\nrows = 363\ncell_nmi = 1.0\n\
+         [aircraft]\nstart = [0.5, 0.5]\ngoal = [300.5, 300.5]\nspeed_kt = 450.0\n\
+         [limits]\namax_deg = 45.0\n[search]\nneighborhood = 32\ntime_slots = 64\n\
+         [[traffic]]\nposition = [100.0, 100.0]\n",
+    )
+    .unwrap();
+    a.load_scenario(big, "load");
+    assert_eq!(a.scenario, before);
+    assert!(
+        a.message.as_ref().unwrap().contains("states"),
+        "{:?}",
+        a.message
+    );
+    // Everything still draws, the inspector included.
+    keys(&mut a, "i");
+    assert!(frame(&a, 80, 24).contains("Case 1"));
+}
+
+#[test]
+fn reload_reads_a_moving_ai_map_again() {
+    let dir = temp_dir("reloadmap");
+    let file = dir.join("t.map");
+    std::fs::write(
+        &file,
+        "type octile\nheight 4\nwidth 6\nmap\n......\n......\n......\n......\n",
+    )
+    .unwrap();
+    let s = Scenario::open(&file).unwrap();
+    let mut a = App::new(s, Some(file.clone())).unwrap();
+    std::fs::write(
+        &file,
+        "type octile\nheight 4\nwidth 6\nmap\n..@...\n..@...\n..@...\n......\n",
+    )
+    .unwrap();
+    update(&mut a, Action::Reload);
+    assert!(a.message.is_none(), "{:?}", a.message);
+    assert!(
+        a.rules
+            .static_obstacles()
+            .is_restricted_cell(a.scenario.grid.id(2, 3))
+    );
+}
+
+#[test]
+fn zoom_and_pan_start_from_the_fitted_scale_and_the_view_follows_the_cursor() {
+    let mut a = app("case1.toml");
+    let fit = a.layout().fit_sy;
+    assert_eq!(fit, 2, "30 rows in 80 x 24: two grid rows per terminal row");
+    update(&mut a, Action::Move(Dir::East));
+    assert_eq!(a.view.zoom, Some(fit), "panning does not zoom");
+    update(&mut a, Action::Fit);
+    update(&mut a, Action::Zoom(false));
+    assert_eq!(
+        a.view.zoom, None,
+        "zooming out of the fitted view stays fitted"
+    );
+    update(&mut a, Action::Zoom(true));
+    assert_eq!(a.view.zoom, Some(1));
+    update(&mut a, Action::ToggleInspect);
+    for _ in 0..29 {
+        update(&mut a, Action::Move(Dir::East));
+    }
+    let lay = a.layout();
+    let vis_cols = (lay.map.width as u32 - 2) / 2;
+    let (ox, _) = a.view.origin;
+    assert!(
+        ox <= a.cursor.0 && a.cursor.0 < ox + vis_cols,
+        "cursor {:?} outside from {ox}",
+        a.cursor
+    );
+}
+
+#[test]
+fn the_inspector_knows_the_start_gate() {
+    let mut a = app("case1.toml");
+    keys(&mut a, "i");
+    let f = frame(&a, 120, 40);
+    assert!(f.contains("expanded: G 0.00"), "{f}");
+}

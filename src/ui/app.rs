@@ -157,6 +157,9 @@ pub struct App {
     /// Show wall-clock timings (off for `render` and tests, whose frames
     /// must not depend on the machine).
     pub show_timings: bool,
+    /// The terminal size of the last frame (the event loop sets it; 80 x 24
+    /// until then), so that zooming and panning work from what is shown.
+    pub viewport: (u16, u16),
     pub quit: bool,
 }
 
@@ -199,6 +202,7 @@ impl App {
             dmax_off: None,
             seed: 0,
             show_timings: true,
+            viewport: (80, 24),
             quit: false,
         };
         app.replan("plan");
@@ -208,7 +212,14 @@ impl App {
     /// Replans with the scenario as it is: the stepping search is run to
     /// the end, recording what it rejected where.
     pub fn replan(&mut self, why: &str) {
-        self.rules = Rules::for_scenario(&self.scenario);
+        let rules = Rules::for_scenario(&self.scenario);
+        if let Err(e) = Search::states_needed(&rules) {
+            // Callers check with `fits` first; this keeps the state whole
+            // if one does not.
+            self.message = Some(e.to_string());
+            return;
+        }
+        self.rules = rules;
         self.playback = None;
         self.animating = false;
         let t = Instant::now();
@@ -263,6 +274,39 @@ impl App {
         }
     }
 
+    /// The layout of the last drawn frame (see [`App::viewport`]).
+    pub fn layout(&self) -> crate::ui::render::MapLayout {
+        let (w, h) = self.viewport;
+        crate::ui::render::map_layout(self, ratatui::layout::Rect::new(0, 0, w, h))
+    }
+
+    /// How many grid columns and rows the map shows at `sy` grid rows per
+    /// terminal row.
+    fn visible_cells(&self, lay: &crate::ui::render::MapLayout, sy: u32) -> (u32, u32) {
+        let inner_w = lay.map.width.saturating_sub(2).max(1) as u32;
+        let inner_h = lay.map.height.saturating_sub(2).max(1) as u32;
+        ((inner_w * sy / 2).max(1), (inner_h * sy).max(1))
+    }
+
+    /// Pans a zoomed view so that the cursor is on the map.
+    fn follow_cursor(&mut self, lay: &crate::ui::render::MapLayout) {
+        let Some(sy) = self.view.zoom else { return };
+        let g = self.scenario.grid;
+        let (vw, vh) = self.visible_cells(lay, sy);
+        let (c, row_n) = (self.cursor.0, g.rows - 1 - self.cursor.1);
+        let (ox, oy) = &mut self.view.origin;
+        if c < *ox {
+            *ox = c;
+        } else if c >= *ox + vw {
+            *ox = c + 1 - vw;
+        }
+        if row_n < *oy {
+            *oy = row_n;
+        } else if row_n >= *oy + vh {
+            *oy = row_n + 1 - vh;
+        }
+    }
+
     /// The grid cell under the cursor.
     pub fn cursor_cell(&self) -> CellId {
         self.scenario.grid.id(self.cursor.0, self.cursor.1)
@@ -279,10 +323,23 @@ impl App {
     }
 
     fn set_limit(&mut self, why: String, f: impl FnOnce(&mut Scenario)) {
-        let before = self.scenario.limits;
-        f(&mut self.scenario);
-        if self.scenario.limits != before {
+        let mut s = self.scenario.clone();
+        f(&mut s);
+        if s.limits != self.scenario.limits && self.fits(&s) {
+            self.scenario = s;
             self.replan(&why);
+        }
+    }
+
+    /// Whether the planner can search a scenario (its state space fits);
+    /// if not, says why and the caller keeps what it has.
+    fn fits(&mut self, s: &Scenario) -> bool {
+        match Search::states_needed(&Rules::for_scenario(s)) {
+            Ok(_) => true,
+            Err(e) => {
+                self.message = Some(format!("{e} (kept the current scenario)"));
+                false
+            }
         }
     }
 
@@ -490,31 +547,43 @@ pub fn update(app: &mut App, action: Action) {
                 Dir::East => (1, 0),
                 Dir::West => (-1, 0),
             };
+            let lay = app.layout();
             if app.mode == Mode::Inspect {
                 let c = (app.cursor.0 as i64 + dx).clamp(0, grid.cols as i64 - 1);
                 let r = (app.cursor.1 as i64 + dy).clamp(0, grid.rows as i64 - 1);
                 app.cursor = (c as u32, r as u32);
+                app.follow_cursor(&lay);
             } else {
-                let step = app.view.zoom.unwrap_or(1).max(1) as i64 * 4;
+                // Pan a quarter of the view; from the fitted view, at the
+                // fitted scale (panning does not zoom).
+                let sy = app.view.zoom.unwrap_or(lay.fit_sy);
+                app.view.zoom = Some(sy);
+                let (vw, vh) = app.visible_cells(&lay, sy);
                 let (ox, oy) = app.view.origin;
-                let x = (ox as i64 + dx * step).clamp(0, grid.cols as i64 - 1);
-                let y = (oy as i64 - dy * step).clamp(0, grid.rows as i64 - 1);
+                let x = (ox as i64 + dx * (vw as i64 / 4).max(1)).clamp(0, grid.cols as i64 - 1);
+                let y = (oy as i64 - dy * (vh as i64 / 4).max(1)).clamp(0, grid.rows as i64 - 1);
                 app.view.origin = (x as u32, y as u32);
-                if app.view.zoom.is_none() {
-                    app.view.zoom = Some(fit_zoom_hint(&app.scenario));
-                }
             }
         }
         Action::Zoom(inward) => {
-            let z = app
-                .view
-                .zoom
-                .unwrap_or_else(|| fit_zoom_hint(&app.scenario));
-            app.view.zoom = Some(if inward {
-                (z / 2).max(1)
+            let lay = app.layout();
+            let z = app.view.zoom.unwrap_or(lay.fit_sy);
+            let z = if inward { (z / 2).max(1) } else { z * 2 };
+            if z >= lay.fit_sy && !inward {
+                app.view = View {
+                    zoom: None,
+                    origin: (0, 0),
+                };
             } else {
-                (z * 2).min(1024)
-            });
+                app.view.zoom = Some(z);
+                // Keep the cursor (the start gate, unless moved) in the middle.
+                let (vw, vh) = app.visible_cells(&lay, z);
+                let row_n = grid.rows - 1 - app.cursor.1;
+                app.view.origin = (
+                    app.cursor.0.saturating_sub(vw / 2),
+                    row_n.saturating_sub(vh / 2),
+                );
+            }
         }
         Action::Fit => {
             app.view = View {
@@ -569,7 +638,7 @@ pub fn update(app: &mut App, action: Action) {
             Err(e) => app.message = Some(format!("save failed, nothing written: {e}")),
         },
         Action::Reload => match &app.source {
-            Some(path) => match Scenario::load(path) {
+            Some(path) => match Scenario::open(path) {
                 Ok(s) => app.load_scenario(s, "reloaded"),
                 Err(e) => {
                     let msg = format!("{e} (kept the current scenario)");
@@ -603,6 +672,9 @@ pub fn update(app: &mut App, action: Action) {
 impl App {
     /// Replaces the scenario (a new file, a random one) and replans.
     pub fn load_scenario(&mut self, s: Scenario, why: &str) {
+        if !self.fits(&s) {
+            return;
+        }
         self.notes = vec![CellNote::default(); s.grid.cell_count()];
         let start = s.grid.cell_at(s.aircraft.start).unwrap_or(0);
         self.cursor = s.grid.col_row(start);
@@ -619,10 +691,11 @@ impl App {
     /// format, so the same checks apply), else says why and keeps the old.
     fn try_scenario(&mut self, s: Scenario, why: &str) {
         match Scenario::from_toml("edit", &s.to_toml()) {
-            Ok(s) => {
+            Ok(s) if self.fits(&s) => {
                 self.scenario = s;
                 self.replan(why);
             }
+            Ok(_) => {}
             Err(e) => self.message = Some(format!("not applied: {}", e.message)),
         }
     }
@@ -657,13 +730,6 @@ fn toggle_map_cell(s: &mut Scenario, cell: [u32; 2]) {
             },
         }),
     }
-}
-
-/// A zoom level from which zooming starts when the view is fitted.
-fn fit_zoom_hint(s: &Scenario) -> u32 {
-    (s.grid.rows.max(s.grid.cols) / 32)
-        .max(1)
-        .next_power_of_two()
 }
 
 /// Writes a file atomically: a temporary file beside it, then a rename, so
@@ -708,6 +774,11 @@ pub fn rejections(note: &CellNote) -> Vec<(Rule, u32)> {
 /// The best label the search holds for a cell (over headings and slots):
 /// its cost, and whether that state was expanded.
 pub fn best_label(search: &Search, cell: CellId) -> Option<(crate::search::StateId, f64, bool)> {
+    if cell == search.rules().start
+        && let Some((g, closed)) = search.label(crate::search::START)
+    {
+        return Some((crate::search::START, g, closed));
+    }
     let per_cell = search.states_per_cell();
     let base = cell as usize * per_cell;
     (base..base + per_cell)

@@ -40,8 +40,8 @@ pub struct Binding {
     pub modes: &'static [Mode],
     pub action: Action,
     pub description: &'static str,
-    /// A word or two for the footer, which shows the most used keys of the
-    /// mode; empty for keys left to the help screen.
+    /// The footer's text for this row (keys and a word or two), which shows
+    /// the most used keys of the mode; empty for keys left to the help.
     pub hint: &'static str,
 }
 
@@ -74,37 +74,37 @@ use super::app::Dir;
 /// Every key binding: keys, label, modes, action, description, footer hint.
 #[rustfmt::skip]
 pub const BINDINGS: &[Binding] = &[
-    bind(&[ch('q'), ctrl('c')], "q", ALL, Action::Quit, "quit", "quit"),
+    bind(&[ch('q'), ctrl('c')], "q", ALL, Action::Quit, "quit", "q quit"),
     bind(&[code(KeyCode::Esc)], "Esc", NORMAL, Action::Quit, "quit", ""),
-    bind(&[ch('?')], "?", MAP, Action::ToggleHelp, "help: this screen", "help"),
-    bind(&[ch('?'), code(KeyCode::Esc)], "?/Esc", HELP, Action::ToggleHelp, "close the help", "close"),
-    bind(&[code(KeyCode::Down), ch('j')], "↓/j", HELP, Action::HelpScroll(1), "scroll the help down", "scroll"),
+    bind(&[ch('?')], "?", MAP, Action::ToggleHelp, "help: this screen", "? help"),
+    bind(&[ch('?'), code(KeyCode::Esc)], "?/Esc", HELP, Action::ToggleHelp, "close the help", "?/Esc close"),
+    bind(&[code(KeyCode::Down), ch('j')], "↓/j", HELP, Action::HelpScroll(1), "scroll the help down", "j/k scroll"),
     bind(&[code(KeyCode::Up), ch('k')], "↑/k", HELP, Action::HelpScroll(-1), "scroll the help up", ""),
     // The search.
-    bind(&[ch('n')], "n", MAP, Action::Step, "search: expand one state", "step"),
+    bind(&[ch('n')], "n", MAP, Action::Step, "search: expand one state", "n step"),
     bind(&[ch('N')], "N", MAP, Action::StepMany, "search: expand 100 states", ""),
     bind(&[ch('b')], "b", MAP, Action::StepBack, "search: step back one expansion", ""),
-    bind(&[ch('r')], "r", MAP, Action::ToggleRun, "search: run animated / pause", "run"),
+    bind(&[ch('r')], "r", MAP, Action::ToggleRun, "search: run animated / pause", "r run"),
     bind(&[ch('e'), code(KeyCode::Enter)], "e/Enter", MAP, Action::RunToEnd, "search: run to the end", ""),
     bind(&[ch('x')], "x", MAP, Action::ToggleSets, "show the open and closed sets after the search", ""),
     bind(&[ch('c')], "c", MAP, Action::Restart, "search: restart from the start gate", ""),
     // Live limits.
     bind(&[ch('a')], "a", MAP, Action::Amax(-5.0), "Amax -5 deg, replan", ""),
-    bind(&[ch('A')], "a/A", MAP, Action::Amax(5.0), "Amax +5 deg, replan", "Amax"),
+    bind(&[ch('A')], "A", MAP, Action::Amax(5.0), "Amax +5 deg, replan", "a/A Amax"),
     bind(&[ch('d')], "d", MAP, Action::Dmax(-2.0), "Dmax -2 nmi, replan", ""),
-    bind(&[ch('D')], "d/D", MAP, Action::Dmax(2.0), "Dmax +2 nmi, replan", "Dmax"),
+    bind(&[ch('D')], "D", MAP, Action::Dmax(2.0), "Dmax +2 nmi, replan", "d/D Dmax"),
     bind(&[ch('o')], "o", MAP, Action::DmaxToggle, "Dmax off / back on, replan", ""),
     bind(&[ch('s')], "s", MAP, Action::Separation(-0.5), "separation -0.5 nmi, replan", ""),
-    bind(&[ch('S')], "s/S", MAP, Action::Separation(0.5), "separation +0.5 nmi, replan", "sep"),
+    bind(&[ch('S')], "S", MAP, Action::Separation(0.5), "separation +0.5 nmi, replan", "s/S sep"),
     // Flight playback.
-    bind(&[ch(' ')], "Space", MAP, Action::TogglePlay, "flight: play / pause", "fly"),
+    bind(&[ch(' ')], "Space", MAP, Action::TogglePlay, "flight: play / pause", "Space fly"),
     bind(&[ch('.')], ".", MAP, Action::Scrub(10.0), "flight: forward 10 s", ""),
     bind(&[ch(',')], ",", MAP, Action::Scrub(-10.0), "flight: back 10 s", ""),
     bind(&[ch('>')], ">", MAP, Action::Speed(2.0), "flight: play twice as fast", ""),
     bind(&[ch('<')], "<", MAP, Action::Speed(0.5), "flight: play half as fast", ""),
     bind(&[ch('0')], "0", MAP, Action::Rewind, "flight: back to t = 0", ""),
     // The view.
-    bind(&[ch('i')], "i", MAP, Action::ToggleInspect, "inspector: cursor on / off", "inspect"),
+    bind(&[ch('i')], "i", MAP, Action::ToggleInspect, "inspector: cursor on / off", "i inspect"),
     bind(&[code(KeyCode::Esc)], "Esc", INSPECT, Action::ToggleInspect, "leave the inspector", ""),
     bind(&[code(KeyCode::Left), ch('h')], "←/h", MAP, Action::Move(Dir::West), "move the cursor (inspector) or pan west", ""),
     bind(&[code(KeyCode::Down), ch('j')], "↓/j", MAP, Action::Move(Dir::South), "move the cursor or pan south", ""),
@@ -114,9 +114,9 @@ pub const BINDINGS: &[Binding] = &[
     bind(&[ch('Z')], "Z", MAP, Action::Zoom(false), "zoom out", ""),
     bind(&[ch('f')], "f", MAP, Action::Fit, "fit the whole grid", ""),
     // Editing.
-    bind(&[ch('g')], "g", INSPECT, Action::SetStart, "put the start gate at the cursor, replan", "start"),
-    bind(&[ch('G')], "G", INSPECT, Action::SetGoal, "put the end gate at the cursor, replan", "goal"),
-    bind(&[ch('t')], "t", INSPECT, Action::ToggleCell, "toggle a restricted cell at the cursor, replan", "cell"),
+    bind(&[ch('g')], "g", INSPECT, Action::SetStart, "put the start gate at the cursor, replan", "g start"),
+    bind(&[ch('G')], "G", INSPECT, Action::SetGoal, "put the end gate at the cursor, replan", "G goal"),
+    bind(&[ch('t')], "t", INSPECT, Action::ToggleCell, "toggle a restricted cell at the cursor, replan", "t cell"),
     bind(&[ch('R')], "R", MAP, Action::Random, "new random scenario (next seed)", ""),
     bind(&[ch('w')], "w", MAP, Action::Save, "save the scenario (atomic write)", ""),
     bind(&[ch('L')], "L", MAP, Action::Reload, "reload the scenario file", ""),

@@ -21,7 +21,14 @@ const FRAME: Duration = Duration::from_millis(33);
 /// Runs the UI until the user quits. The terminal is restored whatever
 /// happens (ratatui's panic hook restores it before a panic is reported).
 pub fn run(app: App, look: Look) -> io::Result<()> {
-    let mut terminal = ratatui::try_init()?;
+    let mut terminal = match ratatui::try_init() {
+        Ok(t) => t,
+        Err(e) => {
+            // It may have got as far as raw mode: undo what it did.
+            ratatui::restore();
+            return Err(e);
+        }
+    };
     let result = event_loop(&mut terminal, app, look);
     ratatui::restore();
     result
@@ -30,7 +37,8 @@ pub fn run(app: App, look: Look) -> io::Result<()> {
 fn event_loop(terminal: &mut ratatui::DefaultTerminal, mut app: App, look: Look) -> io::Result<()> {
     let mut last = Instant::now();
     loop {
-        terminal.draw(|f| render(&app, look, f.area(), f.buffer_mut()))?;
+        let frame = terminal.draw(|f| render(&app, look, f.area(), f.buffer_mut()))?;
+        app.viewport = (frame.area.width, frame.area.height);
         if app.quit {
             return Ok(());
         }
@@ -63,6 +71,7 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, mut app: App, look: Look)
 /// the scenario and the keys.
 pub fn render_frame(mut app: App, keys: &[keymap::Key], look: Look, w: u16, h: u16) -> String {
     app.show_timings = false;
+    app.viewport = (w, h);
     replay(&mut app, keys);
     render::render_to_string(&app, look, w, h)
 }

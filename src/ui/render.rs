@@ -39,23 +39,55 @@ pub fn render(app: &App, look: Look, area: Rect, buf: &mut Buffer) {
             .render(area, buf);
         return;
     }
-    let [body, footer] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(area);
-    // The map takes the width it needs at its scale (leaving the panel at
-    // least PANEL_MIN columns), the panel the rest.
-    let avail = body.width.saturating_sub(PANEL_MIN).max(12);
-    let scale = scale_for(app, avail - 2, body.height.saturating_sub(2));
-    let g = app.scenario.grid;
-    let natural = ((g.cols as f64 - scale.origin.0 as f64) / scale.sx).ceil() as u16 + 2;
-    let map_w = natural.clamp(12, avail);
-    let [map_area, panel] =
-        Layout::horizontal([Constraint::Length(map_w), Constraint::Min(1)]).areas(body);
-    render_map(app, look, map_area, scale, buf);
+    let MapLayout {
+        map,
+        panel,
+        footer,
+        scale,
+        ..
+    } = map_layout(app, area);
+    render_map(app, look, map, scale, buf);
     render_panel(app, look, panel, scale, buf);
     render_footer(app, look, footer, buf);
     if app.mode == Mode::Help {
         render_help(look, app.help_scroll, area, buf);
     }
     ascii_guard(look, area, buf);
+}
+
+/// Where things go in a terminal of a given size.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MapLayout {
+    pub map: Rect,
+    pub panel: Rect,
+    pub footer: Rect,
+    pub scale: Scale,
+    /// Grid rows per terminal row when the whole grid is fitted.
+    pub fit_sy: u32,
+}
+
+/// The layout of the UI over `area`: the map takes the width it needs at
+/// its scale (leaving the panel at least PANEL_MIN columns), the panel the
+/// rest, the footer the last row. `update` uses it too, to zoom and pan
+/// from what is on the screen.
+pub fn map_layout(app: &App, area: Rect) -> MapLayout {
+    let [body, footer] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(area);
+    let avail = body.width.saturating_sub(PANEL_MIN).max(12);
+    let (w, h) = (avail - 2, body.height.saturating_sub(2));
+    let scale = scale_for(app, app.view.zoom, w, h);
+    let fit_sy = scale_for(app, None, w, h).sy;
+    let g = app.scenario.grid;
+    let natural = (g.cols as f64 / scale.sx).ceil().min(u16::MAX as f64) as u16 + 2;
+    let map_w = natural.clamp(12, avail);
+    let [map, panel] =
+        Layout::horizontal([Constraint::Length(map_w), Constraint::Min(1)]).areas(body);
+    MapLayout {
+        map,
+        panel,
+        footer,
+        scale,
+        fit_sy,
+    }
 }
 
 /// How grid cells map to terminal cells.
@@ -71,12 +103,12 @@ pub struct Scale {
 
 /// The scale that fits the grid into `w x h` terminal cells (terminal cells
 /// being about twice as tall as wide), or the view's zoom.
-pub fn scale_for(app: &App, w: u16, h: u16) -> Scale {
+pub fn scale_for(app: &App, zoom: Option<u32>, w: u16, h: u16) -> Scale {
     let g = app.scenario.grid;
     let (w, h) = (w.max(1) as f64, h.max(1) as f64);
     // Square cells: a terminal cell is about twice as tall as wide, so a
     // terminal row holds `sy` grid rows and a column `sy / 2` grid columns.
-    let sy = match app.view.zoom {
+    let sy = match zoom {
         Some(z) => z.max(1),
         None => {
             let mut sy = 1u32;
@@ -90,7 +122,7 @@ pub fn scale_for(app: &App, w: u16, h: u16) -> Scale {
         }
     };
     let sx = sy as f64 / 2.0;
-    let origin = if app.view.zoom.is_none() {
+    let origin = if zoom.is_none() {
         (0, 0)
     } else {
         app.view.origin
@@ -138,10 +170,7 @@ pub fn layers(app: &App) -> Vec<Layer> {
     }
     // Obstacles: a cell shows one when the shape meets the cell's inside.
     let shrink = |r: NmiRect| r.grown(-1e-6);
-    let weather: Vec<crate::airspace::Weather> = match app.playback.as_ref() {
-        Some(p) => p.sim.forecast().0.to_vec(),
-        None => app.scenario.weather.clone(),
-    };
+    let weather = weather_in_force(app);
     for c in 0..n as CellId {
         let (col, row) = g.col_row(c);
         let r = shrink(cell_rect(col, row, g.cell_nmi));
@@ -153,7 +182,7 @@ pub fn layers(app: &App) -> Vec<Layer> {
             put(&mut out, c, Layer::Restricted);
             continue;
         }
-        for w in &weather {
+        for w in weather {
             let off = w.offset_at(t);
             let moved = NmiRect {
                 min: r.min - off,
@@ -219,6 +248,15 @@ pub fn layers(app: &App) -> Vec<Layer> {
         put(&mut out, c, Layer::Airplane);
     }
     out
+}
+
+/// The weather the map shows: the flight's forecast in force, or the
+/// scenario's at t = 0.
+fn weather_in_force(app: &App) -> &[crate::airspace::Weather] {
+    match app.playback.as_ref() {
+        Some(p) => p.sim.forecast().0,
+        None => &app.scenario.weather,
+    }
 }
 
 /// The cells a route's segments pass over, for drawing it as a line.
@@ -587,8 +625,7 @@ fn inspector_lines(app: &App, lines: &mut Vec<Line<'_>>) {
         .collect();
     let t = app.display_time();
     what.extend(
-        app.scenario
-            .weather
+        weather_in_force(app)
             .iter()
             .filter(|w| w.covers(p, t))
             .map(|w| format!("weather {}", w.name)),
@@ -682,11 +719,10 @@ fn render_footer(app: &App, look: Look, area: Rect, buf: &mut Buffer) {
         strong().add_modifier(ratatui::style::Modifier::REVERSED),
     )];
     for b in bindings_of(app.mode).filter(|b| !b.hint.is_empty()) {
-        spans.push(Span::styled(format!(" {}", text(look, b.label)), strong()));
-        spans.push(Span::styled(
-            format!(" {}", text(look, b.hint)),
-            dim(look.color),
-        ));
+        let hint = text(look, b.hint);
+        let (keys, words) = hint.split_once(' ').unwrap_or((&hint, ""));
+        spans.push(Span::styled(format!(" {keys}"), strong()));
+        spans.push(Span::styled(format!(" {words}"), dim(look.color)));
     }
     Paragraph::new(Line::from(spans)).render(area, buf);
 }
