@@ -59,6 +59,9 @@ struct Rec {
     stamp: u32,
 }
 
+// The state record is 16 bytes: the budget per (cell, heading) state.
+const _: () = assert!(std::mem::size_of::<Rec>() == 16);
+
 /// What happened to one move of an expanded state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Outcome {
