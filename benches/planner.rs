@@ -59,7 +59,7 @@ fn report(bench: &str, who: &str, per_query: Duration, expansions: f64, peer: Op
         )
     });
     eprintln!(
-        "{bench:<28} {who:<12} {:>10.3} ms/query {:>10.0} exp/query {:>7.1} ns/exp {:>6.1} M exp/s{ratio}",
+        "{bench:<30} {who:<13} {:>10.3} ms/query {:>10.0} exp/query {:>7.1} ns/exp {:>6.1} M exp/s{ratio}",
         per_query.as_secs_f64() * 1e3,
         expansions,
         ns,
@@ -164,12 +164,9 @@ fn movingai_bench(c: &mut Criterion, map: &str, every: usize) {
         .collect();
     let mut runner = Runner::new(&scenario, false).expect("runner");
     let grid = MaiGrid::of(&runner);
-    // Both must give the optimal lengths.
-    let (mut ours, mut theirs) = (0u64, 0u64);
+    // All three must give the optimal lengths.
+    let mut theirs = 0u64;
     for q in &queries {
-        let r = runner.run(q).expect("query fits the map");
-        assert!(r.ok, "skyroute: {}", r.describe(map));
-        ours += r.expanded;
         let (len, exp) = grid.peer(q);
         let len = len.expect("the peer finds a route");
         assert!(
@@ -186,29 +183,32 @@ fn movingai_bench(c: &mut Criterion, map: &str, every: usize) {
             black_box(grid.peer(q));
         }
     }) / n;
-    let t_ours = median(5, || {
-        for q in &queries {
-            black_box(runner.run(q).unwrap());
-        }
-    }) / n;
     let name = format!("movingai/{map} ({} q)", queries.len());
     report(&name, "pathfinding", t_peer, theirs as f64 / n as f64, None);
-    report(
-        &name,
-        "skyroute",
-        t_ours,
-        ours as f64 / n as f64,
-        Some(t_peer),
-    );
     let mut g = c.benchmark_group(format!("movingai/{map}"));
     g.sample_size(10);
-    g.bench_function("skyroute", |b| {
-        b.iter(|| {
+    for (who, jump) in [("skyroute A*", false), ("skyroute JPS", true)] {
+        runner.set_jump_points(jump);
+        let mut ours = 0u64;
+        for q in &queries {
+            let r = runner.run(q).expect("query fits the map");
+            assert!(r.ok, "{who}: {}", r.describe(map));
+            ours += r.expanded;
+        }
+        let t = median(5, || {
             for q in &queries {
                 black_box(runner.run(q).unwrap());
             }
-        })
-    });
+        }) / n;
+        report(&name, who, t, ours as f64 / n as f64, Some(t_peer));
+        g.bench_function(who, |b| {
+            b.iter(|| {
+                for q in &queries {
+                    black_box(runner.run(q).unwrap());
+                }
+            })
+        });
+    }
     g.bench_function("pathfinding", |b| {
         b.iter(|| {
             for q in &queries {

@@ -10,6 +10,7 @@
 //! - [`rules`]: the rules a move must obey and the cost of a route;
 //! - [`search`]: the A* stepper over (cell, heading, time slot) states;
 //! - [`queue`]: its open list, a radix heap;
+//! - [`jump`]: jump point search, for the plain 8-direction case;
 //! - [`plan`]: one-shot planning and why there is no route;
 //! - [`simulation`]: flying a route and replanning on forecast updates;
 //! - [`random`]: seeded random scenarios.
@@ -52,6 +53,7 @@
 
 pub mod airspace;
 pub mod geometry;
+pub mod jump;
 pub mod moves;
 pub mod movingai;
 pub mod plan;

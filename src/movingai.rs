@@ -596,6 +596,12 @@ impl Runner {
     }
 
     /// The search, as left by the last query (its route, stats, ...).
+    /// Allows or forbids jump point search (on by default, as in every
+    /// plan; the benchmarks time the plain search too).
+    pub fn set_jump_points(&mut self, on: bool) {
+        self.search.set_jump_points(on);
+    }
+
     pub fn search(&self) -> &Search {
         &self.search
     }

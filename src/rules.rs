@@ -81,6 +81,12 @@ impl Bits {
 #[derive(Debug)]
 pub struct StaticObstacles {
     restricted_cells: Bits,
+    /// Obstacle cells of both layers (restricted and weather).
+    blocked_cells: Bits,
+    /// Whether every static obstacle is a set of cells (no shapes, no
+    /// margins), so that a move is blocked exactly when a cell of its
+    /// footprint is: what jump point search needs.
+    cells_only: bool,
     /// `restricted[cell] >> dir & 1`: the move `dir` from `cell` touches a
     /// static area (an obstacle cell in its footprint, or a shape).
     restricted: Vec<u32>,
@@ -101,6 +107,7 @@ impl StaticObstacles {
         let mut weather_cells = Bits::new(n);
         let mut restricted = vec![0u32; n];
         let mut weather = vec![0u32; n];
+        let mut cells_only = true;
         for shape in areas {
             match shape {
                 Shape::Cells { cells, .. } => {
@@ -108,7 +115,10 @@ impl StaticObstacles {
                         restricted_cells.set(grid.id(c[0], c[1]) as usize);
                     }
                 }
-                other => mark_moves(grid, moves, other, 0.0, &mut restricted),
+                other => {
+                    cells_only = false;
+                    mark_moves(grid, moves, other, 0.0, &mut restricted)
+                }
             }
         }
         for w in static_weather {
@@ -118,12 +128,21 @@ impl StaticObstacles {
                         weather_cells.set(grid.id(c[0], c[1]) as usize);
                     }
                 }
-                other => mark_moves(grid, moves, other, w.margin_nmi, &mut weather),
+                other => {
+                    cells_only = false;
+                    mark_moves(grid, moves, other, w.margin_nmi, &mut weather)
+                }
             }
         }
         mark_cell_moves(grid, moves, &restricted_cells, &mut restricted);
         mark_cell_moves(grid, moves, &weather_cells, &mut weather);
+        let mut blocked_cells = restricted_cells.clone();
+        for (b, w) in blocked_cells.0.iter_mut().zip(&weather_cells.0) {
+            *b |= w;
+        }
         StaticObstacles {
+            blocked_cells,
+            cells_only,
             restricted_cells,
             restricted,
             weather,
@@ -133,6 +152,17 @@ impl StaticObstacles {
     /// Whether a cell is an obstacle cell of the restricted layer.
     pub fn is_restricted_cell(&self, cell: CellId) -> bool {
         self.restricted_cells.get(cell as usize)
+    }
+
+    /// Whether a cell is an obstacle cell of either layer.
+    #[inline]
+    pub fn is_blocked_cell(&self, cell: CellId) -> bool {
+        self.blocked_cells.get(cell as usize)
+    }
+
+    /// Whether every static obstacle is a set of cells.
+    pub fn cells_only(&self) -> bool {
+        self.cells_only
     }
 
     /// The static rule the move `dir` from `cell` breaks, if any.

@@ -164,6 +164,53 @@ impl std::fmt::Display for SetupError {
 
 impl std::error::Error for SetupError {}
 
+/// A label offered to a state: its cost, its time (where time is kept),
+/// the state it comes from and H at the state.
+struct Label {
+    g: f64,
+    t: Option<f64>,
+    parent: StateId,
+    h: f64,
+}
+
+/// Offers a label to a state: it is kept (and the state opened) if the
+/// state is new to this query, or open with a dearer label (cost, then
+/// time).
+fn relax(
+    recs: &mut [Rec],
+    times: &mut [f64],
+    heap: &mut RadixHeap<(f64, StateId)>,
+    stats: &mut Stats,
+    generation: u32,
+    id: StateId,
+    l: Label,
+) -> Outcome {
+    let rec = &mut recs[id as usize];
+    let fresh = rec.stamp >> 1 != generation;
+    if !fresh && rec.stamp & 1 == 1 {
+        return Outcome::Closed(id);
+    }
+    let earlier = l.t.is_some_and(|t| t < times[id as usize]);
+    if !(fresh || l.g < rec.g || (l.g == rec.g && earlier)) {
+        return Outcome::NotBetter(id);
+    }
+    *rec = Rec {
+        g: l.g,
+        parent: l.parent,
+        stamp: generation << 1,
+    };
+    if let Some(t) = l.t {
+        times[id as usize] = t;
+    }
+    heap.push(l.g + l.h, (l.g, id));
+    stats.pushed += 1;
+    if fresh {
+        Outcome::Opened(id)
+    } else {
+        Outcome::Improved(id)
+    }
+}
+
 /// An A* search, stepped one expansion at a time, with buffers that are
 /// reused by [`Search::reset`].
 pub struct Search {
@@ -183,6 +230,13 @@ pub struct Search {
     last: Expansion,
     /// Whether `step` records each move's outcome in `last`.
     record: bool,
+    /// Whether `run` may use jump point search where it is exact.
+    jump_points: bool,
+    /// Whether this query is being searched by jump points (its parents
+    /// are then jump points, and routes are filled in between them).
+    jumping: bool,
+    /// Scratch for the jump directions of one expansion.
+    jump_dirs: Vec<(i64, i64)>,
 }
 
 impl Search {
@@ -201,6 +255,9 @@ impl Search {
             stats: Stats::default(),
             last: Expansion::default(),
             record: true,
+            jump_points: true,
+            jumping: false,
+            jump_dirs: Vec::with_capacity(8),
         };
         s.reset(rules)?;
         Ok(s)
@@ -245,6 +302,7 @@ impl Search {
             self.generation = 1;
         }
         self.heap.clear();
+        self.jumping = false;
         self.status = Status::NotStarted;
         self.stats = Stats::default();
         Ok(())
@@ -369,7 +427,11 @@ impl Search {
                     self.status = Status::Found(START);
                     return Step::Found;
                 }
-                self.expand(START, start, None, 0.0, self.rules.t0);
+                if self.jumping {
+                    self.expand_jump(START, start, 0.0);
+                } else {
+                    self.expand(START, start, None, 0.0, self.rules.t0);
+                }
                 return Step::Expanded(&self.last);
             }
             Status::Running => {}
@@ -385,8 +447,12 @@ impl Search {
                 return Step::Found;
             }
             self.recs[state as usize].stamp |= 1;
-            let t = self.time_of(state);
-            self.expand(state, cell, heading, r.g, t);
+            if self.jumping {
+                self.expand_jump(state, cell, r.g);
+            } else {
+                let t = self.time_of(state);
+                self.expand(state, cell, heading, r.g, t);
+            }
             return Step::Expanded(&self.last);
         }
         self.status = Status::Exhausted;
@@ -463,37 +529,18 @@ impl Search {
                         None => (f64::NAN, 0),
                     };
                     let id = ((to as usize * headings + heading2) * slots + slot) as StateId;
-                    let rec = &mut recs[id as usize];
-                    let fresh = rec.stamp >> 1 != generation;
-                    if !fresh && rec.stamp & 1 == 1 {
-                        Outcome::Closed(id)
-                    } else if fresh
-                        || g2 < rec.g
-                        || (g2 == rec.g && timed.is_some() && t2 < times[id as usize])
-                    {
-                        *rec = Rec {
-                            g: g2,
-                            parent: state,
-                            stamp: generation << 1,
-                        };
-                        if timed.is_some() {
-                            times[id as usize] = t2;
-                        }
-                        let h = if *dijkstra {
-                            0.0
-                        } else {
-                            rules.heuristic_between(nc, nr, goal.0, goal.1)
-                        };
-                        heap.push(g2 + h, (g2, id));
-                        stats.pushed += 1;
-                        if fresh {
-                            Outcome::Opened(id)
-                        } else {
-                            Outcome::Improved(id)
-                        }
+                    let h = if *dijkstra {
+                        0.0
                     } else {
-                        Outcome::NotBetter(id)
-                    }
+                        rules.heuristic_between(nc, nr, goal.0, goal.1)
+                    };
+                    let label = Label {
+                        g: g2,
+                        t: timed.map(|_| t2),
+                        parent: state,
+                        h,
+                    };
+                    relax(recs, times, heap, stats, generation, id, label)
                 }
             };
             if record {
@@ -509,11 +556,108 @@ impl Search {
 
     /// Runs the search to the end: the route, if there is one. It is
     /// [`Search::step`] in a loop, without recording each move's outcome.
+    ///
+    /// Where it is exact (8 directions, no headings, nothing moving, no Dmax
+    /// or deviation cost, obstacles all cells) it searches by jump points
+    /// ([`crate::jump`]): the same least cost with far fewer expansions.
+    /// Should that find no route, the plain search runs too, so that the
+    /// counts of rejected moves say why.
     pub fn run(&mut self) -> Option<Route> {
         self.record = false;
+        if self.status == Status::NotStarted && self.jump_points && self.can_jump() {
+            self.jumping = true;
+            while let Step::Expanded(_) = self.step() {}
+            if self.route().is_none() {
+                let rules = self.rules.clone();
+                self.reset(rules).expect("the same query fitted before");
+            }
+        }
         while let Step::Expanded(_) = self.step() {}
         self.record = true;
         self.route()
+    }
+
+    /// Allows or forbids jump point search in [`Search::run`] (allowed by
+    /// default; the benchmarks compare both).
+    pub fn set_jump_points(&mut self, on: bool) {
+        self.jump_points = on;
+    }
+
+    /// Whether jump point search gives this query's optimum.
+    pub fn can_jump(&self) -> bool {
+        let r = &self.rules;
+        r.moves.neighborhood == crate::moves::Neighborhood::N8
+            && self.headings == 1
+            && self.slots == 1
+            && r.time.is_none()
+            && r.limits.dmax_nmi.is_none()
+            && r.cost.deviation_weight == 0.0
+            && r.static_obstacles().cells_only()
+    }
+
+    /// Expands a state by jump points: its successors are the jump points
+    /// in the pruned directions, each a straight run of moves away.
+    fn expand_jump(&mut self, state: StateId, cell: CellId, g: f64) {
+        let h_here = self.h(cell);
+        let Search {
+            rules,
+            dijkstra,
+            recs,
+            times,
+            heap,
+            generation,
+            stats,
+            last,
+            jump_dirs,
+            ..
+        } = self;
+        stats.expanded += 1;
+        last.state = state;
+        last.cell = cell;
+        last.g = g;
+        last.h = h_here;
+        last.t = f64::NAN;
+        last.successors.clear();
+        let grid = rules.grid;
+        let (c, r) = grid.col_row(cell);
+        let (c, r) = (c as i64, r as i64);
+        let from = (state != START).then(|| {
+            let p = recs[state as usize].parent;
+            let pc = if p == START { rules.start } else { p };
+            let (pcc, pcr) = grid.col_row(pc);
+            ((c - pcc as i64).signum(), (r - pcr as i64).signum())
+        });
+        let (gc, gr) = grid.col_row(rules.goal);
+        let jg = crate::jump::JumpGrid {
+            grid,
+            obstacles: rules.static_obstacles(),
+            goal: (gc as i64, gr as i64),
+        };
+        jg.directions(c, r, from, jump_dirs);
+        for &(dx, dy) in jump_dirs.iter() {
+            let Some((jx, jy)) = jg.jump(c, r, dx, dy) else {
+                continue;
+            };
+            let steps = (jx - c).abs().max((jy - r).abs()) as f64;
+            let unit = if dx != 0 && dy != 0 {
+                std::f64::consts::SQRT_2
+            } else {
+                1.0
+            };
+            let h = if *dijkstra {
+                0.0
+            } else {
+                rules.heuristic_between(jx, jy, gc as i64, gr as i64)
+            };
+            let label = Label {
+                g: g + steps * unit * grid.cell_nmi,
+                t: None,
+                parent: state,
+                h,
+            };
+            relax(recs, times, heap, stats, *generation, jg.id(jx, jy), label);
+        }
+        stats.max_open = stats.max_open.max(heap.len());
     }
 
     /// The route found, once the search has found the goal.
@@ -534,7 +678,26 @@ impl Search {
             ids.push(s);
         }
         ids.reverse();
-        let cells: Vec<CellId> = ids.iter().map(|&s| self.decode(s).0).collect();
+        let mut cells: Vec<CellId> = ids.iter().map(|&s| self.decode(s).0).collect();
+        if self.jumping {
+            // Fill in the straight runs between jump points.
+            let g = self.rules.grid;
+            let mut full = vec![cells[0]];
+            for w in cells.windows(2) {
+                let ((c0, r0), (c1, r1)) = (g.col_row(w[0]), g.col_row(w[1]));
+                let (dx, dy) = (
+                    (c1 as i64 - c0 as i64).signum(),
+                    (r1 as i64 - r0 as i64).signum(),
+                );
+                let (mut c, mut r) = (c0 as i64, r0 as i64);
+                while (c, r) != (c1 as i64, r1 as i64) {
+                    c += dx;
+                    r += dy;
+                    full.push(g.id(c as u32, r as u32));
+                }
+            }
+            cells = full;
+        }
         let times = if self.rules.time.is_some() {
             ids.iter().map(|&s| self.time_of(s)).collect()
         } else {

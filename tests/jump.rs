@@ -1,0 +1,105 @@
+//! Jump point search against the plain search it stands in for: on random
+//! cell grids (the case where `Search::run` jumps), the same least cost,
+//! and a route of single, allowed moves.
+
+use proptest::prelude::*;
+use skyroute::rules::Rules;
+use skyroute::scenario::Scenario;
+use skyroute::search::Search;
+
+fn scenario(
+    cols: u32,
+    rows: u32,
+    blocked: &[bool],
+    start: (u32, u32),
+    goal: (u32, u32),
+) -> Option<Scenario> {
+    let cells: Vec<String> = (0..rows * cols)
+        .filter(|&i| blocked[i as usize])
+        .map(|i| format!("[{}, {}]", i % cols, i / cols))
+        .collect();
+    let area = if cells.is_empty() {
+        String::new()
+    } else {
+        format!("[[restricted]]\ncells = [{}]\n", cells.join(", "))
+    };
+    let text = format!(
+        "name = \"jump\"\n[grid]\ncols = {cols}\nrows = {rows}\ncell_nmi = 1.0\n\
+         [aircraft]\nstart = [{}.5, {}.5]\ngoal = [{}.5, {}.5]\nspeed_kt = 450.0\n\
+         [limits]\namax_deg = 180.0\n[cost]\nturn_weight = 0.0\ndeviation_weight = 0.0\n\
+         [search]\nneighborhood = 8\n{area}",
+        start.0, start.1, goal.0, goal.1
+    );
+    Scenario::from_toml("jump", &text).ok()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+    #[test]
+    fn jumping_finds_the_plain_optimum(
+        cols in 2u32..24,
+        rows in 2u32..24,
+        density in 0.0f64..0.45,
+        seed in any::<u64>(),
+        s in (0u32..24, 0u32..24),
+        g in (0u32..24, 0u32..24),
+    ) {
+        let mut x = seed | 1;
+        let blocked: Vec<bool> = (0..cols * rows)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                (x % 1000) as f64 / 1000.0 < density
+            })
+            .collect();
+        let (start, goal) = ((s.0 % cols, s.1 % rows), (g.0 % cols, g.1 % rows));
+        let Some(sc) = scenario(cols, rows, &blocked, start, goal) else {
+            return Err(TestCaseError::reject("a gate on a blocked cell"));
+        };
+        let rules = Rules::for_scenario(&sc);
+        let mut plain = Search::new(rules.clone(), false).unwrap();
+        plain.set_jump_points(false);
+        let mut jumping = Search::new(rules.clone(), false).unwrap();
+        prop_assert!(jumping.can_jump());
+        let a = plain.run();
+        let b = jumping.run();
+        prop_assert_eq!(a.is_some(), b.is_some());
+        if let (Some(a), Some(b)) = (a, b) {
+            prop_assert!((a.cost - b.cost).abs() < 1e-9, "plain {} vs jumping {}", a.cost, b.cost);
+            // The filled-in route is a run of single, allowed moves.
+            prop_assert_eq!(b.cells[0], rules.start);
+            prop_assert_eq!(*b.cells.last().unwrap(), rules.goal);
+            for w in b.cells.windows(2) {
+                let ((c0, r0), (c1, r1)) = (sc.grid.col_row(w[0]), sc.grid.col_row(w[1]));
+                let dir = rules.moves.index_of(c1 as i32 - c0 as i32, r1 as i32 - r0 as i32);
+                prop_assert!(dir.is_some(), "not one move: {:?} -> {:?}", (c0, r0), (c1, r1));
+                prop_assert!(rules.check(w[0], None, dir.unwrap(), w[1], 0.0).is_ok());
+            }
+            prop_assert!((rules.terms(&b.cells).total - b.cost).abs() < 1e-9);
+            prop_assert_eq!(b.times.len(), b.cells.len());
+            prop_assert!(jumping.stats().expanded <= plain.stats().expanded);
+        }
+    }
+}
+
+#[test]
+fn jumping_is_off_where_it_would_not_be_exact() {
+    let case1 = Scenario::from_toml("case1", skyroute::scenario::CASE1_TOML).unwrap();
+    let search = Search::new(Rules::for_scenario(&case1), false).unwrap();
+    assert!(!search.can_jump(), "16 directions, headings, traffic");
+    let mut s = case1.clone();
+    s.search.neighborhood = skyroute::moves::Neighborhood::N8;
+    s.limits.amax_deg = 180.0;
+    s.limits.dmax_nmi = None;
+    s.cost.turn_weight = 0.0;
+    s.cost.deviation_weight = 0.0;
+    s.traffic.clear();
+    s.weather.clear();
+    // Still a rectangle and a polygon: shapes, not cells.
+    assert!(
+        !Search::new(Rules::for_scenario(&s), false)
+            .unwrap()
+            .can_jump()
+    );
+}
