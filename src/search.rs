@@ -164,6 +164,25 @@ impl std::fmt::Display for SetupError {
 
 impl std::error::Error for SetupError {}
 
+/// Counts an expansion and starts its record.
+fn begin_expansion(
+    last: &mut Expansion,
+    stats: &mut Stats,
+    state: StateId,
+    cell: CellId,
+    g: f64,
+    h: f64,
+    t: f64,
+) {
+    stats.expanded += 1;
+    last.state = state;
+    last.cell = cell;
+    last.g = g;
+    last.h = h;
+    last.t = t;
+    last.successors.clear();
+}
+
 /// A label offered to a state: its cost, its time (where time is kept),
 /// the state it comes from and H at the state.
 struct Label {
@@ -476,13 +495,7 @@ impl Search {
             ..
         } = self;
         let (headings, slots, generation, record) = (*headings, *slots, *generation, *record);
-        stats.expanded += 1;
-        last.state = state;
-        last.cell = cell;
-        last.g = g;
-        last.h = h_here;
-        last.t = t;
-        last.successors.clear();
+        begin_expansion(last, stats, state, cell, g, h_here, t);
         // Where headings are dropped, the start has no heading either and
         // every move is free to take; the initial heading still limits the
         // first move, which the rules check with `incoming = None`.
@@ -611,13 +624,7 @@ impl Search {
             jump_dirs,
             ..
         } = self;
-        stats.expanded += 1;
-        last.state = state;
-        last.cell = cell;
-        last.g = g;
-        last.h = h_here;
-        last.t = f64::NAN;
-        last.successors.clear();
+        begin_expansion(last, stats, state, cell, g, h_here, f64::NAN);
         let grid = rules.grid;
         let (c, r) = grid.col_row(cell);
         let (c, r) = (c as i64, r as i64);

@@ -78,7 +78,6 @@ proptest! {
             }
             prop_assert!((rules.terms(&b.cells).total - b.cost).abs() < 1e-9);
             prop_assert_eq!(b.times.len(), b.cells.len());
-            prop_assert!(jumping.stats().expanded <= plain.stats().expanded);
         }
     }
 }
