@@ -1,7 +1,7 @@
 //! The plan and flight reports the commands print: text for people, JSON and
 //! GeoJSON for scripts.
 
-use crate::plan::{Plan, Relaxations, positions};
+use crate::plan::{Plan, Relaxations, Separation, positions};
 use crate::rules::{Rule, Rules};
 use crate::simulation::Flight;
 use serde_json::{Value, json};
@@ -106,6 +106,30 @@ pub fn plan_geojson(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, nam
     })
 }
 
+/// The closest approach, for people.
+fn closest_line(s: &mut String, sep: Option<&Separation>) {
+    let _ = match sep {
+        Some(m) => writeln!(
+            s,
+            "closest:  {:.2} nmi from {} at t = {:.1} s",
+            m.distance_nmi, m.callsign, m.time_s
+        ),
+        None => writeln!(s, "closest:  no traffic"),
+    };
+}
+
+/// Points of a route or track with their times, one per line.
+fn track_lines(
+    s: &mut String,
+    what: &str,
+    pts: impl Iterator<Item = (crate::geometry::Vec2, f64)>,
+) {
+    let _ = writeln!(s, "{what} (x nmi, y nmi, t s):");
+    for (p, t) in pts {
+        let _ = writeln!(s, "  {:6.1} {:6.1} {:8.1}", p.x, p.y, t);
+    }
+}
+
 /// The plan for people.
 pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: &str) -> String {
     let mut s = String::new();
@@ -139,22 +163,13 @@ pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
                 "cost:     {:.3} = distance {:.3} + turn {:.3} ({:.1} deg) + deviation {:.3}",
                 t.total, t.distance_nmi, t.turn_cost, t.turn_deg, t.deviation_cost
             );
-            match &plan.min_separation {
-                Some(m) => {
-                    let _ = writeln!(
-                        s,
-                        "closest:  {:.2} nmi from {} at t = {:.1} s",
-                        m.distance_nmi, m.callsign, m.time_s
-                    );
-                }
-                None => {
-                    let _ = writeln!(s, "closest:  no traffic");
-                }
-            }
-            let _ = writeln!(s, "waypoints (x nmi, y nmi, t s):");
-            for (p, t) in positions(rules, &route.cells).iter().zip(&route.times) {
-                let _ = writeln!(s, "  {:6.1} {:6.1} {:8.1}", p.x, p.y, t);
-            }
+            closest_line(&mut s, plan.min_separation.as_ref());
+            let pts = positions(rules, &route.cells);
+            track_lines(
+                &mut s,
+                "waypoints",
+                pts.into_iter().zip(route.times.iter().copied()),
+            );
         }
         _ => {
             let _ = writeln!(s, "route:    none");
@@ -252,21 +267,7 @@ pub fn flight_text(f: &Flight, name: &str) -> String {
         f.distance_nmi,
         f.track.last().map_or(0.0, |w| w.1)
     );
-    match &f.min_separation {
-        Some(m) => {
-            let _ = writeln!(
-                s,
-                "closest:  {:.2} nmi from {} at t = {:.1} s",
-                m.distance_nmi, m.callsign, m.time_s
-            );
-        }
-        None => {
-            let _ = writeln!(s, "closest:  no traffic");
-        }
-    }
-    let _ = writeln!(s, "track (x nmi, y nmi, t s):");
-    for (p, t) in &f.track {
-        let _ = writeln!(s, "  {:6.1} {:6.1} {:8.1}", p.x, p.y, t);
-    }
+    closest_line(&mut s, f.min_separation.as_ref());
+    track_lines(&mut s, "track", f.track.iter().copied());
     s
 }

@@ -705,6 +705,9 @@ struct FileShapeFields {
     cells: Option<Vec<[u32; 2]>>,
 }
 
+// The shape fields are written out in each table that has a shape, rather
+// than flattened from one struct: serde's `flatten` does not work with
+// `deny_unknown_fields`, and unknown keys must be errors.
 #[derive(Serialize, Deserialize, Debug, Clone)]
 #[serde(deny_unknown_fields)]
 struct FileArea {
