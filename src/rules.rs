@@ -432,13 +432,14 @@ impl Rules {
     /// The earliest any route could reach a cell: `t_lb` of [`TimeSlots`].
     #[inline]
     pub fn earliest_arrival(&self, cell: CellId) -> f64 {
-        self.earliest_arrival_at(self.grid.centre(cell))
+        self.earliest_arrival_from(self.grid.centre(self.start), self.grid.centre(cell))
     }
 
-    /// [`Rules::earliest_arrival`] at a cell centre `p`.
+    /// [`Rules::earliest_arrival`] at the point `p`, for a caller that has
+    /// the start's centre at hand (the search's inner loop).
     #[inline]
-    pub fn earliest_arrival_at(&self, p: Vec2) -> f64 {
-        self.t0 + (p - self.grid.centre(self.start)).norm() / self.speed_nmi_s()
+    pub fn earliest_arrival_from(&self, start_centre: Vec2, p: Vec2) -> f64 {
+        self.t0 + (p - start_centre).norm() / self.speed_nmi_s()
     }
 
     /// The turn in degrees for move `dir` after move `incoming`, or after the

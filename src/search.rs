@@ -354,17 +354,6 @@ impl Search {
         self.heap.len()
     }
 
-    /// The states on the open list (stale entries skipped), for display.
-    pub fn open_states(&self) -> impl Iterator<Item = StateId> + '_ {
-        self.heap
-            .iter()
-            .filter(|(_, (g, state))| {
-                let r = &self.recs[*state as usize];
-                r.stamp >> 1 == self.generation && r.stamp & 1 == 0 && r.g == *g
-            })
-            .map(|(_, (_, state))| *state)
-    }
-
     /// How many states each cell has (headings times slots); the states of
     /// cell `c` are `c * n .. (c + 1) * n`.
     pub fn states_per_cell(&self) -> usize {
@@ -502,9 +491,8 @@ impl Search {
         let incoming = if state == START { None } else { heading };
         let timed = rules.time;
         let speed = rules.speed_nmi_s();
-        // For the time slot: t_lb(cell) = t0 + |centre - start| / speed.
+        // For the time slot (see `Rules::earliest_arrival`).
         let start_centre = rules.grid.centre(rules.start);
-        let inv_speed = 1.0 / speed;
         let inv_step = timed.map_or(0.0, |ts| 1.0 / ts.step_s);
         let (c, r) = rules.grid.col_row(cell);
         let (cols, rows) = (rules.grid.cols as i64, rules.grid.rows as i64);
@@ -534,7 +522,7 @@ impl Search {
                     let (t2, slot) = match timed {
                         Some(ts) => {
                             let t2 = t + m.length_nmi / speed;
-                            let t_lb = rules.t0 + (b - start_centre).norm() * inv_speed;
+                            let t_lb = rules.earliest_arrival_from(start_centre, b);
                             let rel = (t2 - t_lb) * inv_step;
                             let slot = (rel.max(0.0) as usize).min(ts.slots as usize - 1);
                             (t2, slot)
