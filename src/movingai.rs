@@ -708,6 +708,8 @@ pub struct ScenRun {
     /// The scenario file, as named in reports.
     pub scen: String,
     pub dijkstra: bool,
+    /// Whether jump point search was allowed.
+    pub jump_points: bool,
     pub results: Vec<QueryResult>,
     pub summary: Summary,
 }
@@ -750,6 +752,7 @@ pub fn run_queries<'a>(
     Ok(ScenRun {
         scen: scen.to_string(),
         dijkstra: runner.is_dijkstra(),
+        jump_points: runner.search().jump_points_allowed(),
         results,
         summary,
     })
@@ -763,6 +766,9 @@ pub struct RunOptions {
     /// Run every `every`-th query (the first, the `every + 1`-th, ...); 1 =
     /// all.
     pub every: usize,
+    /// Allow jump point search (as every plan does); `false` runs the plain
+    /// search, expansion by expansion.
+    pub jump_points: bool,
 }
 
 impl Default for RunOptions {
@@ -770,6 +776,7 @@ impl Default for RunOptions {
         RunOptions {
             dijkstra: false,
             every: 1,
+            jump_points: true,
         }
     }
 }
@@ -789,6 +796,7 @@ pub fn run_scen(scen: &Path, map: Option<&Path>, opts: RunOptions) -> Result<Sce
         field: None,
         message: e.to_string(),
     })?;
+    runner.set_jump_points(opts.jump_points);
     let every = opts.every.max(1);
     run_queries(
         &mut runner,
@@ -815,6 +823,10 @@ pub struct MovingAiArgs {
     /// Run every N-th query only.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     pub every: u64,
+    /// Search state by state, without jump point search (which the planner
+    /// otherwise uses on such maps: same lengths, far fewer expansions).
+    #[arg(long)]
+    pub no_jump_points: bool,
     /// Print every query's result.
     #[arg(long)]
     pub verbose: bool,
@@ -826,6 +838,7 @@ pub fn run_cli(args: &MovingAiArgs) -> ExitCode {
     let opts = RunOptions {
         dijkstra: args.dijkstra,
         every: args.every as usize,
+        jump_points: !args.no_jump_points,
     };
     let run = match run_scen(&args.scen, args.map.as_deref(), opts) {
         Ok(r) => r,
@@ -853,7 +866,12 @@ pub fn run_cli(args: &MovingAiArgs) -> ExitCode {
             );
         }
     }
-    let algo = if run.dijkstra { "Dijkstra" } else { "A*" };
+    let algo = match (run.dijkstra, run.jump_points) {
+        (false, true) => "A* by jump points",
+        (false, false) => "A*",
+        (true, true) => "Dijkstra by jump points",
+        (true, false) => "Dijkstra",
+    };
     println!("{} ({algo}): {}", run.scen, run.summary);
     if run.summary.mismatches > 0 {
         eprint!("{}", run.mismatch_report());

@@ -87,11 +87,11 @@ pub struct StaticObstacles {
     /// margins), so that a move is blocked exactly when a cell of its
     /// footprint is: what jump point search needs.
     cells_only: bool,
-    /// `restricted[cell] >> dir & 1`: the move `dir` from `cell` touches a
-    /// static area (an obstacle cell in its footprint, or a shape).
-    restricted: Vec<u32>,
-    /// Likewise for static weather (grown by its margin).
-    weather: Vec<u32>,
+    /// `masks[cell] >> dir & 1`: the move `dir` from `cell` touches a
+    /// static area (an obstacle cell in its footprint, or a shape);
+    /// `masks[cell] >> (32 + dir) & 1`: likewise for static weather (grown
+    /// by its margin). One load judges every move from a cell.
+    masks: Vec<u64>,
 }
 
 impl StaticObstacles {
@@ -140,12 +140,16 @@ impl StaticObstacles {
         for (b, w) in blocked_cells.0.iter_mut().zip(&weather_cells.0) {
             *b |= w;
         }
+        let masks = restricted
+            .iter()
+            .zip(&weather)
+            .map(|(&r, &w)| r as u64 | (w as u64) << 32)
+            .collect();
         StaticObstacles {
             blocked_cells,
             cells_only,
             restricted_cells,
-            restricted,
-            weather,
+            masks,
         }
     }
 
@@ -165,12 +169,21 @@ impl StaticObstacles {
         self.cells_only
     }
 
+    /// The moves from `cell` that touch a static area (bit `dir`), and
+    /// those that touch static weather (bit `32 + dir`): [`Self::blocks`]
+    /// for every move at once.
+    #[inline]
+    pub fn masks(&self, cell: CellId) -> u64 {
+        self.masks[cell as usize]
+    }
+
     /// The static rule the move `dir` from `cell` breaks, if any.
     #[inline]
     pub fn blocks(&self, cell: CellId, dir: usize) -> Option<Rule> {
-        if self.restricted[cell as usize] >> dir & 1 == 1 {
+        let m = self.masks[cell as usize];
+        if m >> dir & 1 == 1 {
             Some(Rule::Restricted)
-        } else if self.weather[cell as usize] >> dir & 1 == 1 {
+        } else if m >> (32 + dir) & 1 == 1 {
             Some(Rule::Weather)
         } else {
             None
@@ -249,6 +262,9 @@ pub struct MoveTable {
     pub dy: Vec<i32>,
     pub id_delta: Vec<isize>,
     pub length_nmi: Vec<f64>,
+    /// The longest step along either axis: a cell at least this far from
+    /// every edge has all its moves inside the grid.
+    pub reach: u32,
     foot: Vec<isize>,
     foot_start: Vec<usize>,
 }
@@ -261,6 +277,7 @@ impl MoveTable {
             dy: Vec::new(),
             id_delta: Vec::new(),
             length_nmi: Vec::new(),
+            reach: 0,
             foot: Vec::new(),
             foot_start: vec![0],
         };
@@ -269,6 +286,7 @@ impl MoveTable {
             t.dy.push(m.dy);
             t.id_delta.push(m.dy as isize * cols + m.dx as isize);
             t.length_nmi.push(m.len * grid.cell_nmi);
+            t.reach = t.reach.max(m.dx.unsigned_abs()).max(m.dy.unsigned_abs());
             t.foot.extend(
                 m.footprint
                     .iter()
@@ -277,6 +295,23 @@ impl MoveTable {
             t.foot_start.push(t.foot.len());
         }
         t
+    }
+
+    /// Bit `dir` set for every move from `(c, r)` that ends inside a grid of
+    /// `cols x rows`.
+    #[inline]
+    pub fn inside_mask(&self, c: u32, r: u32, cols: u32, rows: u32) -> u32 {
+        let k = self.reach;
+        if c >= k && r >= k && c + k < cols && r + k < rows {
+            return (1u64 << self.dx.len()).wrapping_sub(1) as u32;
+        }
+        let (c, r) = (c as i64, r as i64);
+        (0..self.dx.len())
+            .filter(|&d| {
+                let (nc, nr) = (c + self.dx[d] as i64, r + self.dy[d] as i64);
+                nc >= 0 && nr >= 0 && nc < cols as i64 && nr < rows as i64
+            })
+            .fold(0, |m, d| m | 1 << d)
     }
 
     /// The ids of the cells the move `dir` from `cell` touches, when its
@@ -403,23 +438,26 @@ impl Rules {
     #[inline]
     pub fn heuristic(&self, cell: CellId) -> f64 {
         let (c, r) = self.grid.col_row(cell);
-        let (gc, gr) = self.grid.col_row(self.goal);
-        self.heuristic_between(c as i64, r as i64, gc as i64, gr as i64)
+        self.goal_distance().at(c as i64, r as i64)
     }
 
-    /// [`Rules::heuristic`] from cell `(c, r)` with the goal at `(gc, gr)`,
-    /// for callers that know both (no division).
-    #[inline]
-    pub fn heuristic_between(&self, c: i64, r: i64, gc: i64, gr: i64) -> f64 {
-        let dx = (c - gc).abs() as f64;
-        let dy = (r - gr).abs() as f64;
-        let cells = if self.moves.neighborhood == Neighborhood::N8 {
-            let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
-            (hi - lo) + std::f64::consts::SQRT_2 * lo
-        } else {
-            (dx * dx + dy * dy).sqrt()
-        };
-        cells * self.grid.cell_nmi
+    /// [`Rules::heuristic`] as a value for the search's inner loop, which
+    /// knows each cell's column and row (no division, no lookups).
+    pub fn goal_distance(&self) -> GoalDistance {
+        let (gc, gr) = self.grid.col_row(self.goal);
+        GoalDistance {
+            goal: (gc as i64, gr as i64),
+            cell_nmi: self.grid.cell_nmi,
+            octile: self.moves.neighborhood == Neighborhood::N8,
+        }
+    }
+
+    /// Whether a move is judged by the static obstacles alone and costs
+    /// its length: nothing moves, headings and deviation do not matter.
+    /// [`Rules::check`] then reduces to [`StaticObstacles::blocks`], which
+    /// the search reads for every move of a cell at once.
+    pub fn is_plain(&self) -> bool {
+        self.time.is_none() && !self.heading_matters() && !self.deviation_matters()
     }
 
     /// Whether a node's deviation from the reference route matters (Dmax
@@ -496,14 +534,46 @@ impl Rules {
         b: Vec2,
         t: f64,
     ) -> Result<MoveCost, Rule> {
-        let turn_deg = if self.heading_matters() {
-            self.turn(incoming, dir)
-        } else {
-            0.0
-        };
+        let turn_deg = self.turn_judged(incoming, dir);
         if turn_deg > self.limits.amax_deg + LIMIT_EPS {
             return Err(Rule::Amax);
         }
+        self.check_after_turn(cell, a, dir, b, t, turn_deg)
+    }
+
+    /// The turn the rules judge for move `dir` after `incoming`: the turn,
+    /// or 0 where headings do not matter ([`Rules::heading_matters`]).
+    #[inline]
+    pub fn turn_judged(&self, incoming: Option<usize>, dir: usize) -> f64 {
+        if self.heading_matters() {
+            self.turn(incoming, dir)
+        } else {
+            0.0
+        }
+    }
+
+    /// Bit `dir` set for every move that [`Rules::check`] lets pass its
+    /// first test, the turn limit, after `incoming`: the search reads a
+    /// move's Amax verdict from this mask.
+    pub fn amax_mask(&self, incoming: Option<usize>) -> u32 {
+        (0..self.moves.len())
+            .filter(|&dir| self.turn_judged(incoming, dir) <= self.limits.amax_deg + LIMIT_EPS)
+            .fold(0, |m, dir| m | 1 << dir)
+    }
+
+    /// The rest of [`Rules::check_at`] for a move whose turn, `turn_deg`
+    /// (from [`Rules::turn_judged`]), is within Amax: Dmax, the static
+    /// areas, weather and separation, and the cost.
+    #[inline]
+    pub fn check_after_turn(
+        &self,
+        cell: CellId,
+        a: Vec2,
+        dir: usize,
+        b: Vec2,
+        t: f64,
+        turn_deg: f64,
+    ) -> Result<MoveCost, Rule> {
         let deviation_nmi = if self.deviation_matters() {
             point_segment_distance(b, self.reference.0, self.reference.1)
         } else {
@@ -589,6 +659,30 @@ impl Rules {
         t.deviation_cost = self.cost.deviation_weight * t.deviation;
         t.total = t.distance_nmi + t.turn_cost + t.deviation_cost;
         t
+    }
+}
+
+/// [`Rules::heuristic`], H(n), for cells given by column and row.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GoalDistance {
+    goal: (i64, i64),
+    cell_nmi: f64,
+    octile: bool,
+}
+
+impl GoalDistance {
+    /// H at the cell `(c, r)`, nmi.
+    #[inline]
+    pub fn at(&self, c: i64, r: i64) -> f64 {
+        let dx = (c - self.goal.0).abs() as f64;
+        let dy = (r - self.goal.1).abs() as f64;
+        let cells = if self.octile {
+            let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
+            (hi - lo) + std::f64::consts::SQRT_2 * lo
+        } else {
+            (dx * dx + dy * dy).sqrt()
+        };
+        cells * self.cell_nmi
     }
 }
 

@@ -37,7 +37,7 @@
 use crate::airspace::CellId;
 use crate::geometry::v2;
 use crate::queue::RadixHeap;
-use crate::rules::{Rule, Rules};
+use crate::rules::{GoalDistance, Rule, Rules};
 
 /// An index into the state array, or [`START`].
 pub type StateId = u32;
@@ -164,69 +164,98 @@ impl std::fmt::Display for SetupError {
 
 impl std::error::Error for SetupError {}
 
-/// Counts an expansion and starts its record.
-fn begin_expansion(
-    last: &mut Expansion,
-    stats: &mut Stats,
-    state: StateId,
-    cell: CellId,
-    g: f64,
-    h: f64,
-    t: f64,
-) {
-    stats.expanded += 1;
-    last.state = state;
-    last.cell = cell;
-    last.g = g;
-    last.h = h;
-    last.t = t;
-    last.successors.clear();
-}
-
 /// A label offered to a state: its cost, its time (where time is kept),
-/// the state it comes from and H at the state.
+/// the state it comes from, and the column and row of the state's cell
+/// (for H, worked out only if the label is kept).
+#[derive(Clone, Copy)]
 struct Label {
     g: f64,
     t: Option<f64>,
     parent: StateId,
-    h: f64,
+    at: (i64, i64),
 }
 
-/// Offers a label to a state: it is kept (and the state opened) if the
-/// state is new to this query, or open with a dearer label (cost, then
-/// time).
-fn relax(
-    recs: &mut [Rec],
-    times: &mut [f64],
-    heap: &mut RadixHeap<(f64, StateId)>,
-    stats: &mut Stats,
+/// The labels of one query's states, its open list and its counts.
+struct Labels {
+    recs: Vec<Rec>,
+    /// The label times, where time is kept.
+    times: Vec<f64>,
+    /// The open list: F and the state. A state improved while open has
+    /// several entries; the first taken out carries its label's F (the
+    /// least of them, as a label only improves), and the rest are skipped
+    /// as the state is closed by then.
+    heap: RadixHeap<StateId>,
     generation: u32,
-    id: StateId,
-    l: Label,
-) -> Outcome {
-    let rec = &mut recs[id as usize];
-    let fresh = rec.stamp >> 1 != generation;
-    if !fresh && rec.stamp & 1 == 1 {
-        return Outcome::Closed(id);
+    stats: Stats,
+    /// H; `None` for Dijkstra's algorithm (H = 0).
+    to_goal: Option<GoalDistance>,
+}
+
+impl Labels {
+    fn h(&self, at: (i64, i64)) -> f64 {
+        self.to_goal.map_or(0.0, |d| d.at(at.0, at.1))
     }
-    let earlier = l.t.is_some_and(|t| t < times[id as usize]);
-    if !(fresh || l.g < rec.g || (l.g == rec.g && earlier)) {
-        return Outcome::NotBetter(id);
+
+    /// Counts an expansion of `state` (in the cell at column and row `at`)
+    /// and starts its record.
+    fn begin(
+        &mut self,
+        last: &mut Expansion,
+        state: StateId,
+        cell: CellId,
+        g: f64,
+        at: (i64, i64),
+        t: f64,
+    ) {
+        self.stats.expanded += 1;
+        last.state = state;
+        last.cell = cell;
+        last.g = g;
+        last.h = self.h(at);
+        last.t = t;
+        last.successors.clear();
     }
-    *rec = Rec {
-        g: l.g,
-        parent: l.parent,
-        stamp: generation << 1,
-    };
-    if let Some(t) = l.t {
-        times[id as usize] = t;
+
+    /// Ends an expansion.
+    fn end(&mut self) {
+        self.stats.max_open = self.stats.max_open.max(self.heap.len());
     }
-    heap.push(l.g + l.h, (l.g, id));
-    stats.pushed += 1;
-    if fresh {
-        Outcome::Opened(id)
-    } else {
-        Outcome::Improved(id)
+
+    /// Offers a label to a state: it is kept (and the state opened) if the
+    /// state is new to this query, or open with a dearer label (cost, then
+    /// time). The open list holds F and the state only: the label is the
+    /// state's record.
+    #[inline(always)]
+    fn relax(&mut self, id: StateId, l: Label) -> Outcome {
+        let generation = self.generation;
+        let rec = &mut self.recs[id as usize];
+        let fresh = rec.stamp >> 1 != generation;
+        if !fresh && rec.stamp & 1 == 1 {
+            return Outcome::Closed(id);
+        }
+        // The label's time is read only on a tie of cost (it is another
+        // array).
+        let times = &self.times;
+        let earlier = || l.t.is_some_and(|t| t < times[id as usize]);
+        if !(fresh || l.g < rec.g || (l.g == rec.g && earlier())) {
+            return Outcome::NotBetter(id);
+        }
+        *rec = Rec {
+            g: l.g,
+            parent: l.parent,
+            stamp: generation << 1,
+        };
+        if let Some(t) = l.t {
+            self.times[id as usize] = t;
+        }
+        let f = l.g + self.h(l.at);
+        self.heap.push(f, id);
+        self.stats.pushed += 1;
+        if fresh {
+            Outcome::Opened(id)
+        } else {
+            Outcome::Improved(id)
+        }
     }
 }
 
@@ -238,17 +267,18 @@ pub struct Search {
     dijkstra: bool,
     headings: usize,
     slots: usize,
-    recs: Vec<Rec>,
-    times: Vec<f64>,
-    /// The open list: F, and the label's G with the state (an entry whose
-    /// G is no longer the state's is stale and skipped).
-    heap: RadixHeap<(f64, StateId)>,
-    generation: u32,
+    labels: Labels,
+    /// `amax[h]`: the moves within Amax after heading `h`, and at `D` (the
+    /// number of moves) those from the start ([`Rules::amax_mask`]).
+    amax: Vec<u32>,
     status: Status,
-    stats: Stats,
     last: Expansion,
     /// Whether `step` records each move's outcome in `last`.
     record: bool,
+    /// Whether moves are judged by the static obstacles alone
+    /// ([`Rules::is_plain`]), so that expansions read their verdicts from
+    /// the obstacle masks.
+    plain: bool,
     /// Whether `run` may use jump point search where it is exact.
     jump_points: bool,
     /// Whether this query is being searched by jump points (its parents
@@ -266,14 +296,19 @@ impl Search {
             dijkstra,
             headings: 0,
             slots: 0,
-            recs: Vec::new(),
-            times: Vec::new(),
-            heap: RadixHeap::new(),
-            generation: 0,
+            labels: Labels {
+                recs: Vec::new(),
+                times: Vec::new(),
+                heap: RadixHeap::new(),
+                generation: 0,
+                stats: Stats::default(),
+                to_goal: None,
+            },
+            amax: Vec::new(),
             status: Status::NotStarted,
-            stats: Stats::default(),
             last: Expansion::default(),
             record: true,
+            plain: false,
             jump_points: true,
             jumping: false,
             jump_dirs: Vec::with_capacity(8),
@@ -308,22 +343,31 @@ impl Search {
         self.rules = rules;
         self.headings = headings;
         self.slots = slots;
-        if self.recs.len() < states {
-            self.recs = bytemuck::zeroed_vec(states);
-            self.generation = 0;
+        if self.labels.recs.len() < states {
+            self.labels.recs = bytemuck::zeroed_vec(states);
+            self.labels.generation = 0;
         }
-        if timed && self.times.len() < states {
-            self.times = vec![0.0; states];
+        if timed && self.labels.times.len() < states {
+            self.labels.times = vec![0.0; states];
         }
-        self.generation += 1;
-        if self.generation >= (1 << 31) {
-            self.recs.iter_mut().for_each(|r| *r = Rec::default());
-            self.generation = 1;
+        self.labels.generation += 1;
+        if self.labels.generation >= (1 << 31) {
+            self.labels
+                .recs
+                .iter_mut()
+                .for_each(|r| *r = Rec::default());
+            self.labels.generation = 1;
         }
-        self.heap.clear();
+        self.labels.heap.clear();
+        self.amax.clear();
+        let d = self.rules.moves.len();
+        self.amax
+            .extend((0..=d).map(|h| self.rules.amax_mask((h < d).then_some(h))));
+        self.plain = self.rules.is_plain() && headings == 1 && slots == 1;
+        self.labels.to_goal = (!self.dijkstra).then(|| self.rules.goal_distance());
         self.jumping = false;
         self.status = Status::NotStarted;
-        self.stats = Stats::default();
+        self.labels.stats = Stats::default();
         Ok(())
     }
 
@@ -332,7 +376,7 @@ impl Search {
     }
 
     pub fn stats(&self) -> &Stats {
-        &self.stats
+        &self.labels.stats
     }
 
     pub fn is_dijkstra(&self) -> bool {
@@ -351,7 +395,7 @@ impl Search {
 
     /// Number of entries on the open list (stale ones included).
     pub fn open_len(&self) -> usize {
-        self.heap.len()
+        self.labels.heap.len()
     }
 
     /// How many states each cell has (headings times slots); the states of
@@ -383,18 +427,18 @@ impl Search {
         if state == START {
             return (self.status != Status::NotStarted).then_some((0.0, true));
         }
-        let r = &self.recs[state as usize];
-        (r.stamp >> 1 == self.generation).then_some((r.g, r.stamp & 1 == 1))
+        let r = &self.labels.recs[state as usize];
+        (r.stamp >> 1 == self.labels.generation).then_some((r.g, r.stamp & 1 == 1))
     }
 
     /// Every state reached in this query, with its cost and whether it was
     /// expanded (a scan of the whole array: for display, not for speed).
     pub fn reached(&self) -> impl Iterator<Item = (StateId, f64, bool)> + '_ {
         let states = self.rules.grid.cell_count() * self.headings * self.slots;
-        self.recs[..states]
+        self.labels.recs[..states]
             .iter()
             .enumerate()
-            .filter(|(_, r)| r.stamp >> 1 == self.generation)
+            .filter(|(_, r)| r.stamp >> 1 == self.labels.generation)
             .map(|(i, r)| (i as StateId, r.g, r.stamp & 1 == 1))
     }
 
@@ -402,17 +446,9 @@ impl Search {
         if state == START {
             self.rules.t0
         } else if self.rules.time.is_some() {
-            self.times[state as usize]
+            self.labels.times[state as usize]
         } else {
             f64::NAN
-        }
-    }
-
-    fn h(&self, cell: CellId) -> f64 {
-        if self.dijkstra {
-            0.0
-        } else {
-            self.rules.heuristic(cell)
         }
     }
 
@@ -428,7 +464,7 @@ impl Search {
                     // A route of no moves: the airplane arrives at t0, and
                     // must be clear then.
                     if let Err(rule) = self.rules.check_start() {
-                        self.stats.rejected[rule as usize] += 1;
+                        self.labels.stats.rejected[rule as usize] += 1;
                         self.status = Status::Exhausted;
                         return Step::Exhausted;
                     }
@@ -437,6 +473,8 @@ impl Search {
                 }
                 if self.jumping {
                     self.expand_jump(START, start, 0.0);
+                } else if self.plain {
+                    self.expand_plain(START, start, 0.0);
                 } else {
                     self.expand(START, start, None, 0.0, self.rules.t0);
                 }
@@ -444,19 +482,21 @@ impl Search {
             }
             Status::Running => {}
         }
-        while let Some((_, (g, state))) = self.heap.pop() {
-            let r = self.recs[state as usize];
-            if r.stamp & 1 == 1 || r.g != g {
-                continue; // expanded already, or a stale entry
+        while let Some((_, state)) = self.labels.heap.pop() {
+            let r = self.labels.recs[state as usize];
+            if r.stamp & 1 == 1 {
+                continue; // an entry of a state expanded already
             }
             let (cell, heading, _) = self.decode(state);
             if cell == self.rules.goal {
                 self.status = Status::Found(state);
                 return Step::Found;
             }
-            self.recs[state as usize].stamp |= 1;
+            self.labels.recs[state as usize].stamp |= 1;
             if self.jumping {
                 self.expand_jump(state, cell, r.g);
+            } else if self.plain {
+                self.expand_plain(state, cell, r.g);
             } else {
                 let t = self.time_of(state);
                 self.expand(state, cell, heading, r.g, t);
@@ -468,56 +508,60 @@ impl Search {
     }
 
     fn expand(&mut self, state: StateId, cell: CellId, heading: Option<usize>, g: f64, t: f64) {
-        let h_here = self.h(cell);
         let Search {
             rules,
-            dijkstra,
             headings,
             slots,
-            recs,
-            times,
-            heap,
-            generation,
-            stats,
+            labels,
+            amax,
             last,
             record,
             ..
         } = self;
-        let (headings, slots, generation, record) = (*headings, *slots, *generation, *record);
-        begin_expansion(last, stats, state, cell, g, h_here, t);
+        let (headings, slots, record) = (*headings, *slots, *record);
+        let (c, r) = rules.grid.col_row(cell);
+        labels.begin(last, state, cell, g, (c as i64, r as i64), t);
         // Where headings are dropped, the start has no heading either and
         // every move is free to take; the initial heading still limits the
         // first move, which the rules check with `incoming = None`.
         let incoming = if state == START { None } else { heading };
+        let within_amax = amax[incoming.unwrap_or(amax.len() - 1)];
         let timed = rules.time;
         let speed = rules.speed_nmi_s();
         // For the time slot (see `Rules::earliest_arrival`).
         let start_centre = rules.grid.centre(rules.start);
         let inv_step = timed.map_or(0.0, |ts| 1.0 / ts.step_s);
-        let (c, r) = rules.grid.col_row(cell);
-        let (cols, rows) = (rules.grid.cols as i64, rules.grid.rows as i64);
         let table = &*rules.table;
-        let (gc, gr) = rules.grid.col_row(rules.goal);
-        let goal = (gc as i64, gr as i64);
         let cell_nmi = rules.grid.cell_nmi;
         let a = v2((c as f64 + 0.5) * cell_nmi, (r as f64 + 0.5) * cell_nmi);
-        for dir in 0..table.dx.len() {
+        let inside = table.inside_mask(c, r, rules.grid.cols, rules.grid.rows);
+        labels.stats.rejected[Rule::Amax as usize] += (inside & !within_amax).count_ones() as u64;
+        // Moves beyond Amax are only visited to record them.
+        let mut moves = if record { inside } else { inside & within_amax };
+        while moves != 0 {
+            let dir = moves.trailing_zeros() as usize;
+            moves &= moves - 1;
             let (nc, nr) = (
                 c as i64 + table.dx[dir] as i64,
                 r as i64 + table.dy[dir] as i64,
             );
-            if nc < 0 || nr < 0 || nc >= cols || nr >= rows {
-                continue;
-            }
             let to = (cell as isize + table.id_delta[dir]) as CellId;
-            let b = v2((nc as f64 + 0.5) * cell_nmi, (nr as f64 + 0.5) * cell_nmi);
-            let outcome = match rules.check_at(cell, a, incoming, dir, b, t) {
+            let checked = if within_amax >> dir & 1 == 0 {
+                Err(Rule::Amax)
+            } else {
+                let b = v2((nc as f64 + 0.5) * cell_nmi, (nr as f64 + 0.5) * cell_nmi);
+                let turn = rules.turn_judged(incoming, dir);
+                rules
+                    .check_after_turn(cell, a, dir, b, t, turn)
+                    .map(|m| (m, b))
+            };
+            let outcome = match checked {
+                Err(Rule::Amax) => Outcome::Rejected(Rule::Amax), // counted above
                 Err(rule) => {
-                    stats.rejected[rule as usize] += 1;
+                    labels.stats.rejected[rule as usize] += 1;
                     Outcome::Rejected(rule)
                 }
-                Ok(m) => {
-                    let g2 = g + m.cost;
+                Ok((m, b)) => {
                     let heading2 = if headings > 1 { dir } else { 0 };
                     let (t2, slot) = match timed {
                         Some(ts) => {
@@ -530,18 +574,13 @@ impl Search {
                         None => (f64::NAN, 0),
                     };
                     let id = ((to as usize * headings + heading2) * slots + slot) as StateId;
-                    let h = if *dijkstra {
-                        0.0
-                    } else {
-                        rules.heuristic_between(nc, nr, goal.0, goal.1)
-                    };
                     let label = Label {
-                        g: g2,
+                        g: g + m.cost,
                         t: timed.map(|_| t2),
                         parent: state,
-                        h,
+                        at: (nc, nr),
                     };
-                    relax(recs, times, heap, stats, generation, id, label)
+                    labels.relax(id, label)
                 }
             };
             if record {
@@ -552,7 +591,66 @@ impl Search {
                 });
             }
         }
-        stats.max_open = stats.max_open.max(heap.len());
+        labels.end();
+    }
+
+    /// [`Search::expand`] where the rules are plain ([`Rules::is_plain`]):
+    /// a move is allowed unless the static obstacles block it, and costs
+    /// its length, so one load of the cell's obstacle masks judges all its
+    /// moves.
+    fn expand_plain(&mut self, state: StateId, cell: CellId, g: f64) {
+        let Search {
+            rules,
+            labels,
+            last,
+            record,
+            ..
+        } = self;
+        let grid = rules.grid;
+        let (c, r) = grid.col_row(cell);
+        labels.begin(last, state, cell, g, (c as i64, r as i64), f64::NAN);
+        let table = &*rules.table;
+        let inside = table.inside_mask(c, r, grid.cols, grid.rows);
+        let masks = rules.static_obstacles().masks(cell);
+        let restricted = masks as u32 & inside;
+        let weather = (masks >> 32) as u32 & inside & !restricted;
+        labels.stats.rejected[Rule::Restricted as usize] += restricted.count_ones() as u64;
+        labels.stats.rejected[Rule::Weather as usize] += weather.count_ones() as u64;
+        let mut moves = if *record {
+            inside
+        } else {
+            inside & !restricted & !weather
+        };
+        while moves != 0 {
+            let dir = moves.trailing_zeros() as usize;
+            moves &= moves - 1;
+            let to = (cell as isize + table.id_delta[dir]) as CellId;
+            let outcome = if restricted >> dir & 1 == 1 {
+                Outcome::Rejected(Rule::Restricted)
+            } else if weather >> dir & 1 == 1 {
+                Outcome::Rejected(Rule::Weather)
+            } else {
+                let (nc, nr) = (
+                    c as i64 + table.dx[dir] as i64,
+                    r as i64 + table.dy[dir] as i64,
+                );
+                let label = Label {
+                    g: g + table.length_nmi[dir],
+                    t: None,
+                    parent: state,
+                    at: (nc, nr),
+                };
+                labels.relax(to, label)
+            };
+            if *record {
+                last.successors.push(Successor {
+                    dir: dir as u8,
+                    to,
+                    outcome,
+                });
+            }
+        }
+        labels.end();
     }
 
     /// Runs the search to the end: the route, if there is one. It is
@@ -584,6 +682,11 @@ impl Search {
         self.jump_points = on;
     }
 
+    /// Whether [`Search::run`] may use jump point search.
+    pub fn jump_points_allowed(&self) -> bool {
+        self.jump_points
+    }
+
     /// Whether jump point search gives this query's optimum.
     pub fn can_jump(&self) -> bool {
         let r = &self.rules;
@@ -599,25 +702,19 @@ impl Search {
     /// Expands a state by jump points: its successors are the jump points
     /// in the pruned directions, each a straight run of moves away.
     fn expand_jump(&mut self, state: StateId, cell: CellId, g: f64) {
-        let h_here = self.h(cell);
         let Search {
             rules,
-            dijkstra,
-            recs,
-            times,
-            heap,
-            generation,
-            stats,
+            labels,
             last,
             jump_dirs,
             ..
         } = self;
-        begin_expansion(last, stats, state, cell, g, h_here, f64::NAN);
         let grid = rules.grid;
         let (c, r) = grid.col_row(cell);
         let (c, r) = (c as i64, r as i64);
+        labels.begin(last, state, cell, g, (c, r), f64::NAN);
         let from = (state != START).then(|| {
-            let p = recs[state as usize].parent;
+            let p = labels.recs[state as usize].parent;
             let pc = if p == START { rules.start } else { p };
             let (pcc, pcr) = grid.col_row(pc);
             ((c - pcc as i64).signum(), (r - pcr as i64).signum())
@@ -639,20 +736,15 @@ impl Search {
             } else {
                 1.0
             };
-            let h = if *dijkstra {
-                0.0
-            } else {
-                rules.heuristic_between(jx, jy, gc as i64, gr as i64)
-            };
             let label = Label {
                 g: g + steps * unit * grid.cell_nmi,
                 t: None,
                 parent: state,
-                h,
+                at: (jx, jy),
             };
-            relax(recs, times, heap, stats, *generation, jg.id(jx, jy), label);
+            labels.relax(jg.id(jx, jy), label);
         }
-        stats.max_open = stats.max_open.max(heap.len());
+        labels.end();
     }
 
     /// The route found, once the search has found the goal.
@@ -668,7 +760,7 @@ impl Search {
         let mut ids = vec![state];
         let mut s = state;
         while s != START {
-            s = self.recs[s as usize].parent;
+            s = self.labels.recs[s as usize].parent;
             debug_assert_ne!(s, NONE);
             ids.push(s);
         }

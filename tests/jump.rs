@@ -34,7 +34,13 @@ fn scenario(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(400))]
+    // Gates drawn on blocked cells are rejected: allow many of them, so
+    // that PROPTEST_CASES can scale the run up.
+    #![proptest_config(ProptestConfig {
+        cases: 400,
+        max_global_rejects: 1 << 20,
+        ..ProptestConfig::default()
+    })]
     #[test]
     fn jumping_finds_the_plain_optimum(
         cols in 2u32..24,

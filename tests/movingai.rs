@@ -126,8 +126,8 @@ fn every_query_of_every_map_is_optimal() {
 #[test]
 fn run_scen_finds_the_map_and_samples() {
     let opts = RunOptions {
-        dijkstra: false,
         every: 4,
+        ..RunOptions::default()
     };
     let run = run_scen(&data().join("arena.map.scen"), None, opts).unwrap();
     assert_eq!(run.summary.queries, 40);
