@@ -11,27 +11,162 @@
 //! beside the previous cell is blocked); diagonal jumps stop where a
 //! straight jump from them would stop; diagonal moves have no forced
 //! neighbours.
+//!
+//! Straight jumps test 64 cells at a time ([`JumpBits`]): the free cells of
+//! a line and of the lines beside it are 64-bit words, and the first cell
+//! that ends the jump (blocked, the goal, or with a forced neighbour) is
+//! the lowest set bit of a few word operations (Harabor and Grastien's
+//! block-based jump point search). Diagonal jumps step cell by cell and
+//! make two straight jumps at each.
 
 use crate::airspace::{CellId, Grid};
 use crate::rules::StaticObstacles;
 
-/// The grid as jump point search sees it: free and blocked cells.
+/// The free cells of a grid as bits, by rows and by columns, each line
+/// padded with a blocked word at both ends and with a blocked line beyond
+/// each edge, so that a window of 64 cells can be read anywhere a jump
+/// looks.
+#[derive(Debug)]
+pub struct JumpBits {
+    cols: i64,
+    rows: i64,
+    /// Words per row line (padding included).
+    row_words: usize,
+    /// Row `r` (from -1 to `rows`) at `(r + 1) * row_words`; bit `x + 64` of
+    /// a line is the cell `x`.
+    by_row: Vec<u64>,
+    col_words: usize,
+    /// Column `c` likewise, bit `y + 64` the cell `(c, y)`.
+    by_col: Vec<u64>,
+}
+
+impl JumpBits {
+    /// The free cells of `grid` given the obstacle cells of `obstacles`.
+    pub fn new(grid: &Grid, obstacles: &StaticObstacles) -> JumpBits {
+        let (cols, rows) = (grid.cols as usize, grid.rows as usize);
+        let row_words = cols.div_ceil(64) + 2;
+        let col_words = rows.div_ceil(64) + 2;
+        let mut by_row = vec![0u64; (rows + 2) * row_words];
+        let mut by_col = vec![0u64; (cols + 2) * col_words];
+        for r in 0..rows {
+            for c in 0..cols {
+                if !obstacles.is_blocked_cell(grid.id(c as u32, r as u32)) {
+                    let x = c + 64;
+                    by_row[(r + 1) * row_words + x / 64] |= 1 << (x % 64);
+                    let y = r + 64;
+                    by_col[(c + 1) * col_words + y / 64] |= 1 << (y % 64);
+                }
+            }
+        }
+        JumpBits {
+            cols: cols as i64,
+            rows: rows as i64,
+            row_words,
+            by_row,
+            col_words,
+            by_col,
+        }
+    }
+
+    /// Whether the cell `(c, r)` is inside the grid and free.
+    #[inline]
+    pub fn free(&self, c: i64, r: i64) -> bool {
+        c >= 0 && r >= 0 && c < self.cols && r < self.rows && {
+            let x = (c + 64) as usize;
+            self.by_row[(r as usize + 1) * self.row_words + x / 64] >> (x % 64) & 1 == 1
+        }
+    }
+
+    /// 64 cells of line `line` (a row if `horizontal`, else a column; -1 and
+    /// the line past the last are blocked) from position `p` on: bit `i` is
+    /// the cell `p + i`. `p` must be at least -64 and at most the line's
+    /// length.
+    #[inline]
+    fn window(&self, horizontal: bool, line: i64, p: i64) -> u64 {
+        let (bits, words, lines) = if horizontal {
+            (&self.by_row, self.row_words, self.rows)
+        } else {
+            (&self.by_col, self.col_words, self.cols)
+        };
+        if line < -1 || line > lines {
+            return 0;
+        }
+        let at = (line + 1) as usize * words;
+        let x = (p + 64) as usize;
+        let (w, o) = (at + x / 64, x % 64);
+        if o == 0 {
+            bits[w]
+        } else {
+            bits[w] >> o | bits[w + 1] << (64 - o)
+        }
+    }
+
+    /// The straight jump from `(x, y)` one way along a row (`horizontal`,
+    /// `step` the sign of dx) or a column (`step` the sign of dy), the
+    /// first step included: the position along the line of the jump point
+    /// it ends at, or `None` if it runs into a blocked cell first. `goal` is
+    /// the goal's position on this line, if it lies on it.
+    fn straight(
+        &self,
+        horizontal: bool,
+        x: i64,
+        y: i64,
+        step: i64,
+        goal: Option<i64>,
+    ) -> Option<i64> {
+        // Along the line: position `p`; across it: lines `q - 1` and `q + 1`.
+        let (mut p, q) = if horizontal { (x, y) } else { (y, x) };
+        let len = if horizontal { self.cols } else { self.rows };
+        loop {
+            // The 64 cells after (or before) `p`, ordered so that bit 0 is
+            // the next cell along the jump.
+            let (lo, ahead) = if step > 0 {
+                (p + 1, true)
+            } else {
+                (p - 64, false)
+            };
+            if lo > len || lo + 63 < -1 {
+                return None;
+            }
+            let cur = self.window(horizontal, q, lo);
+            let side = |line: i64| {
+                let here = self.window(horizontal, line, lo);
+                // The cell one step back along the jump, beside `line`.
+                let back = self.window(horizontal, line, lo - step);
+                here & !back
+            };
+            let forced = side(q - 1) | side(q + 1);
+            let mut stop = !cur | forced;
+            if let Some(g) = goal
+                && (lo..lo + 64).contains(&g)
+            {
+                stop |= 1 << (g - lo);
+            }
+            if stop != 0 {
+                let i = if ahead {
+                    stop.trailing_zeros() as i64
+                } else {
+                    63 - stop.leading_zeros() as i64
+                };
+                return (cur >> i & 1 == 1).then_some(lo + i);
+            }
+            p = if ahead { lo + 63 } else { lo };
+        }
+    }
+}
+
+/// The grid as jump point search sees it: free and blocked cells, and the
+/// goal.
 pub struct JumpGrid<'a> {
     pub grid: Grid,
-    pub obstacles: &'a StaticObstacles,
+    pub bits: &'a JumpBits,
     pub goal: (i64, i64),
 }
 
 impl JumpGrid<'_> {
     #[inline]
     fn free(&self, c: i64, r: i64) -> bool {
-        c >= 0
-            && r >= 0
-            && c < self.grid.cols as i64
-            && r < self.grid.rows as i64
-            && !self
-                .obstacles
-                .is_blocked_cell(self.grid.id(c as u32, r as u32))
+        self.bits.free(c, r)
     }
 
     /// The directions to jump in from `(c, r)`, reached moving `(dx, dy)`
@@ -114,6 +249,15 @@ impl JumpGrid<'_> {
     /// The jump point reached by going `(dx, dy)` from `(c, r)` (the first
     /// step included), if any.
     pub fn jump(&self, c: i64, r: i64, dx: i64, dy: i64) -> Option<(i64, i64)> {
+        let (gx, gy) = self.goal;
+        if dy == 0 {
+            let goal = (gy == r).then_some(gx);
+            return self.bits.straight(true, c, r, dx, goal).map(|x| (x, r));
+        }
+        if dx == 0 {
+            let goal = (gx == c).then_some(gy);
+            return self.bits.straight(false, c, r, dy, goal).map(|y| (c, y));
+        }
         let (mut x, mut y) = (c + dx, r + dy);
         loop {
             if !self.free(x, y) {
@@ -122,24 +266,12 @@ impl JumpGrid<'_> {
             if (x, y) == self.goal {
                 return Some((x, y));
             }
-            if dx != 0 && dy != 0 {
-                if self.jump(x, y, dx, 0).is_some() || self.jump(x, y, 0, dy).is_some() {
-                    return Some((x, y));
-                }
-                // Onwards only without cutting a corner.
-                if !(self.free(x + dx, y) && self.free(x, y + dy)) {
-                    return None;
-                }
-            } else if dx != 0 {
-                if (self.free(x, y + 1) && !self.free(x - dx, y + 1))
-                    || (self.free(x, y - 1) && !self.free(x - dx, y - 1))
-                {
-                    return Some((x, y));
-                }
-            } else if (self.free(x + 1, y) && !self.free(x + 1, y - dy))
-                || (self.free(x - 1, y) && !self.free(x - 1, y - dy))
-            {
+            if self.jump(x, y, dx, 0).is_some() || self.jump(x, y, 0, dy).is_some() {
                 return Some((x, y));
+            }
+            // Onwards only without cutting a corner.
+            if !(self.free(x + dx, y) && self.free(x, y + dy)) {
+                return None;
             }
             x += dx;
             y += dy;
@@ -148,5 +280,112 @@ impl JumpGrid<'_> {
 
     pub fn id(&self, c: i64, r: i64) -> CellId {
         self.grid.id(c as u32, r as u32)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    /// The straight jump cell by cell, as the definition reads.
+    fn straight_by_cells(
+        b: &JumpBits,
+        c: i64,
+        r: i64,
+        dx: i64,
+        dy: i64,
+        goal: (i64, i64),
+    ) -> Option<(i64, i64)> {
+        let (mut x, mut y) = (c + dx, r + dy);
+        loop {
+            if !b.free(x, y) {
+                return None;
+            }
+            if (x, y) == goal {
+                return Some((x, y));
+            }
+            let forced = if dx != 0 {
+                (b.free(x, y + 1) && !b.free(x - dx, y + 1))
+                    || (b.free(x, y - 1) && !b.free(x - dx, y - 1))
+            } else {
+                (b.free(x + 1, y) && !b.free(x + 1, y - dy))
+                    || (b.free(x - 1, y) && !b.free(x - 1, y - dy))
+            };
+            if forced {
+                return Some((x, y));
+            }
+            x += dx;
+            y += dy;
+        }
+    }
+
+    #[test]
+    fn word_jumps_match_the_cell_by_cell_definition() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut rand = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        let mut grids = 0;
+        // Sizes around the word length, densities from open to cluttered.
+        for (cols, rows, per_mille) in [
+            (1, 1, 0),
+            (63, 5, 50),
+            (64, 64, 300),
+            (65, 3, 10),
+            (130, 70, 100),
+            (200, 129, 5),
+        ] {
+            let mut cells = Vec::new();
+            for r in 0..rows {
+                for c in 0..cols {
+                    if rand() % 1000 < per_mille {
+                        cells.push(format!("[{c}, {r}]"));
+                    }
+                }
+            }
+            let area = if cells.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "[[restricted]]\nname = \"r\"\ncells = [{}]\n",
+                    cells.join(", ")
+                )
+            };
+            let text = format!(
+                "name = \"w\"\n[grid]\ncols = {cols}\nrows = {rows}\ncell_nmi = 1.0\n\
+                 [aircraft]\nstart = [0.5, 0.5]\ngoal = [0.5, 0.5]\nspeed_kt = 450.0\n\
+                 [limits]\namax_deg = 180.0\n[cost]\nturn_weight = 0.0\ndeviation_weight = 0.0\n\
+                 [search]\nneighborhood = 8\n{area}"
+            );
+            let s = match Scenario::from_toml("w", &text) {
+                Ok(s) => s,
+                Err(e) if e.to_string().contains("blocked") => continue,
+                Err(e) => panic!("{e}"),
+            };
+            grids += 1;
+            let rules = crate::rules::Rules::for_scenario(&s);
+            let bits = JumpBits::new(&s.grid, rules.static_obstacles());
+            for _ in 0..3000 {
+                let (c, r) = ((rand() % cols) as i64, (rand() % rows) as i64);
+                let goal = ((rand() % cols) as i64, (rand() % rows) as i64);
+                let jg = JumpGrid {
+                    grid: s.grid,
+                    bits: &bits,
+                    goal,
+                };
+                for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+                    assert_eq!(
+                        jg.jump(c, r, dx, dy),
+                        straight_by_cells(&bits, c, r, dx, dy, goal),
+                        "{cols}x{rows}: from ({c}, {r}) by ({dx}, {dy}), goal {goal:?}"
+                    );
+                }
+            }
+        }
+        assert!(grids >= 5, "only {grids} grids had a free gate");
     }
 }

@@ -92,6 +92,9 @@ pub struct StaticObstacles {
     /// `masks[cell] >> (32 + dir) & 1`: likewise for static weather (grown
     /// by its margin). One load judges every move from a cell.
     masks: Vec<u64>,
+    /// The free cells as bits, for jump point search, made when first
+    /// asked for.
+    jump_bits: std::sync::OnceLock<crate::jump::JumpBits>,
 }
 
 impl StaticObstacles {
@@ -150,7 +153,15 @@ impl StaticObstacles {
             cells_only,
             restricted_cells,
             masks,
+            jump_bits: std::sync::OnceLock::new(),
         }
+    }
+
+    /// The free cells as bits ([`crate::jump::JumpBits`]) of `grid`, the
+    /// grid these obstacles were compiled for.
+    pub fn jump_bits(&self, grid: &Grid) -> &crate::jump::JumpBits {
+        self.jump_bits
+            .get_or_init(|| crate::jump::JumpBits::new(grid, self))
     }
 
     /// Whether a cell is an obstacle cell of the restricted layer.

@@ -722,7 +722,7 @@ impl Search {
         let (gc, gr) = grid.col_row(rules.goal);
         let jg = crate::jump::JumpGrid {
             grid,
-            obstacles: rules.static_obstacles(),
+            bits: rules.static_obstacles().jump_bits(&grid),
             goal: (gc as i64, gr as i64),
         };
         jg.directions(c, r, from, jump_dirs);

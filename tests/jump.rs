@@ -33,6 +33,66 @@ fn scenario(
     Scenario::from_toml("jump", &text).ok()
 }
 
+/// Jump point search and the plain search on one random grid: the same
+/// least cost, and a route of single, allowed moves.
+fn same_as_plain(
+    cols: u32,
+    rows: u32,
+    density: f64,
+    seed: u64,
+    s: (u32, u32),
+    g: (u32, u32),
+) -> Result<(), TestCaseError> {
+    let mut x = seed | 1;
+    let blocked: Vec<bool> = (0..cols * rows)
+        .map(|_| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x % 1000) as f64 / 1000.0 < density
+        })
+        .collect();
+    let (start, goal) = ((s.0 % cols, s.1 % rows), (g.0 % cols, g.1 % rows));
+    let Some(sc) = scenario(cols, rows, &blocked, start, goal) else {
+        return Err(TestCaseError::reject("a gate on a blocked cell"));
+    };
+    let rules = Rules::for_scenario(&sc);
+    let mut plain = Search::new(rules.clone(), false).unwrap();
+    plain.set_jump_points(false);
+    let mut jumping = Search::new(rules.clone(), false).unwrap();
+    prop_assert!(jumping.can_jump());
+    let a = plain.run();
+    let b = jumping.run();
+    prop_assert_eq!(a.is_some(), b.is_some());
+    if let (Some(a), Some(b)) = (a, b) {
+        prop_assert!(
+            (a.cost - b.cost).abs() < 1e-9,
+            "plain {} vs jumping {}",
+            a.cost,
+            b.cost
+        );
+        // The filled-in route is a run of single, allowed moves.
+        prop_assert_eq!(b.cells[0], rules.start);
+        prop_assert_eq!(*b.cells.last().unwrap(), rules.goal);
+        for w in b.cells.windows(2) {
+            let ((c0, r0), (c1, r1)) = (sc.grid.col_row(w[0]), sc.grid.col_row(w[1]));
+            let dir = rules
+                .moves
+                .index_of(c1 as i32 - c0 as i32, r1 as i32 - r0 as i32);
+            prop_assert!(
+                dir.is_some(),
+                "not one move: {:?} -> {:?}",
+                (c0, r0),
+                (c1, r1)
+            );
+            prop_assert!(rules.check(w[0], None, dir.unwrap(), w[1], 0.0).is_ok());
+        }
+        prop_assert!((rules.terms(&b.cells).total - b.cost).abs() < 1e-9);
+        prop_assert_eq!(b.times.len(), b.cells.len());
+    }
+    Ok(())
+}
+
 proptest! {
     // Gates drawn on blocked cells are rejected: allow many of them, so
     // that PROPTEST_CASES can scale the run up.
@@ -50,41 +110,20 @@ proptest! {
         s in (0u32..24, 0u32..24),
         g in (0u32..24, 0u32..24),
     ) {
-        let mut x = seed | 1;
-        let blocked: Vec<bool> = (0..cols * rows)
-            .map(|_| {
-                x ^= x << 13;
-                x ^= x >> 7;
-                x ^= x << 17;
-                (x % 1000) as f64 / 1000.0 < density
-            })
-            .collect();
-        let (start, goal) = ((s.0 % cols, s.1 % rows), (g.0 % cols, g.1 % rows));
-        let Some(sc) = scenario(cols, rows, &blocked, start, goal) else {
-            return Err(TestCaseError::reject("a gate on a blocked cell"));
-        };
-        let rules = Rules::for_scenario(&sc);
-        let mut plain = Search::new(rules.clone(), false).unwrap();
-        plain.set_jump_points(false);
-        let mut jumping = Search::new(rules.clone(), false).unwrap();
-        prop_assert!(jumping.can_jump());
-        let a = plain.run();
-        let b = jumping.run();
-        prop_assert_eq!(a.is_some(), b.is_some());
-        if let (Some(a), Some(b)) = (a, b) {
-            prop_assert!((a.cost - b.cost).abs() < 1e-9, "plain {} vs jumping {}", a.cost, b.cost);
-            // The filled-in route is a run of single, allowed moves.
-            prop_assert_eq!(b.cells[0], rules.start);
-            prop_assert_eq!(*b.cells.last().unwrap(), rules.goal);
-            for w in b.cells.windows(2) {
-                let ((c0, r0), (c1, r1)) = (sc.grid.col_row(w[0]), sc.grid.col_row(w[1]));
-                let dir = rules.moves.index_of(c1 as i32 - c0 as i32, r1 as i32 - r0 as i32);
-                prop_assert!(dir.is_some(), "not one move: {:?} -> {:?}", (c0, r0), (c1, r1));
-                prop_assert!(rules.check(w[0], None, dir.unwrap(), w[1], 0.0).is_ok());
-            }
-            prop_assert!((rules.terms(&b.cells).total - b.cost).abs() < 1e-9);
-            prop_assert_eq!(b.times.len(), b.cells.len());
-        }
+        same_as_plain(cols, rows, density, seed, s, g)?;
+    }
+
+    // Wider than a 64-cell word, so that jumps cross words.
+    #[test]
+    fn jumping_finds_the_plain_optimum_across_words(
+        cols in 60u32..200,
+        rows in 60u32..140,
+        density in 0.0f64..0.4,
+        seed in any::<u64>(),
+        s in (0u32..200, 0u32..140),
+        g in (0u32..200, 0u32..140),
+    ) {
+        same_as_plain(cols, rows, density, seed, s, g)?;
     }
 }
 
