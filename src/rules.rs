@@ -575,7 +575,7 @@ impl Rules {
     /// The rest of [`Rules::check_at`] for a move whose turn, `turn_deg`
     /// (from [`Rules::turn_judged`]), is within Amax: Dmax, the static
     /// areas, weather and separation, and the cost.
-    #[inline]
+    #[inline(always)]
     pub fn check_after_turn(
         &self,
         cell: CellId,

@@ -16,9 +16,19 @@ fn data() -> PathBuf {
     d
 }
 
-/// Runs the queries of `name` that `keep` keeps; fails listing every
-/// mismatch.
+/// Runs the queries of `name` that `keep` keeps, as plans do (jump point
+/// search); fails listing every mismatch.
 fn check(name: &str, dijkstra: bool, keep: impl Fn(usize, &Query) -> bool) -> ScenRun {
+    check_with(name, dijkstra, true, keep)
+}
+
+/// [`check`], with jump point search allowed or not (`jump_points`).
+fn check_with(
+    name: &str,
+    dijkstra: bool,
+    jump_points: bool,
+    keep: impl Fn(usize, &Query) -> bool,
+) -> ScenRun {
     let dir = data();
     let map = load_map(&dir.join(format!("{name}.map"))).unwrap();
     let scen = dir.join(format!("{name}.map.scen"));
@@ -31,9 +41,11 @@ fn check(name: &str, dijkstra: bool, keep: impl Fn(usize, &Query) -> bool) -> Sc
         .collect();
     assert!(!chosen.is_empty(), "{name}: no query chosen");
     let mut runner = Runner::new(&map, dijkstra).unwrap();
+    runner.set_jump_points(jump_points);
     let run = run_queries(&mut runner, &scen.display().to_string(), chosen).unwrap();
     let algo = if dijkstra { "Dijkstra" } else { "A*" };
-    println!("{name} ({algo}): {}", run.summary);
+    let by = if jump_points { " by jump points" } else { "" };
+    println!("{name} ({algo}{by}): {}", run.summary);
     assert_eq!(
         run.summary.mismatches,
         0,
@@ -66,27 +78,33 @@ fn rmtst01_every_query_is_optimal_and_no_path_means_no_route() {
 }
 
 #[test]
-fn random512_sample_is_optimal() {
-    check("random512-25-0", false, |i, _| i % 10 == 0);
+fn random512_every_query_is_optimal() {
+    let run = check("random512-25-0", false, |_, _| true);
+    assert_eq!(run.summary.queries, 100);
 }
 
 #[test]
-fn maze512_longest_queries_are_optimal() {
+fn maze512_every_query_is_optimal() {
+    let run = check("maze512-4-0", false, |_, _| true);
+    assert_eq!(run.summary.queries, 10510);
+}
+
+#[test]
+fn brc202d_every_query_is_optimal() {
+    let run = check("brc202d", false, |_, _| true);
+    assert_eq!(run.summary.queries, 2550);
+}
+
+/// The plain search, state by state, where plans would jump: samples of
+/// the three 512 x 512 class maps, the longest of maze512 among them.
+#[test]
+fn plain_search_samples_are_optimal() {
+    check_with("random512-25-0", false, false, |i, _| i % 10 == 0);
+    check_with("brc202d", false, false, |i, _| i % 50 == 0);
     let queries = load_scen(&data().join("maze512-4-0.map.scen")).unwrap();
     let last = queries.iter().map(|q| q.bucket).max().unwrap();
-    let run = check("maze512-4-0", false, |_, q| q.bucket == last);
-    assert_eq!(
-        run.results
-            .iter()
-            .filter(|r| r.query.bucket == last)
-            .count(),
-        10
-    );
-}
-
-#[test]
-fn brc202d_sample_is_optimal() {
-    check("brc202d", false, |i, _| i % 50 == 0);
+    let run = check_with("maze512-4-0", false, false, |_, q| q.bucket == last);
+    assert_eq!(run.summary.queries, 10);
 }
 
 #[test]
@@ -104,23 +122,6 @@ fn dijkstra_gives_the_same_lengths_on_arena() {
         assert!(d.expanded >= a.expanded, "line {}", a.query.line);
     }
     assert!(dijkstra.summary.expanded > astar.summary.expanded);
-}
-
-/// Every query of every map (13,790; about 10 minutes in a release build on
-/// 2 cores, 9 of them for maze512-4-0):
-/// `cargo test --release --test movingai -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn every_query_of_every_map_is_optimal() {
-    for name in [
-        "arena",
-        "rmtst01",
-        "random512-25-0",
-        "maze512-4-0",
-        "brc202d",
-    ] {
-        check(name, false, |_, _| true);
-    }
 }
 
 #[test]
