@@ -4,20 +4,25 @@
 //!
 //! Keys are non-negative `f64`s, whose bit patterns order as the numbers
 //! do. Each key has a coarse image, `q`, its bits without the lowest 40 of
-//! the mantissa (the key to 1 part in 4096), and the items live
-//! in 65 buckets by it: bucket `i > 0` holds keys whose highest bit of `q`
-//! differing from the last `q` taken out is bit `i - 1`, and bucket 0 the
-//! keys whose `q` equals it. Taking out the least key empties the lowest
-//! non-empty bucket into lower ones, so each item moves at most 64 times in
-//! all: pushes are O(1) and pops amortised O(log range) bit operations.
+//! the mantissa (the key to 1 part in 4096). Items live in buckets by the
+//! highest hexadecimal digit (4 bits) in which `q` differs from the last
+//! image taken out, and by the value of that digit: bucket `(level,
+//! digit)` holds the keys that agree with the last image above digit
+//! `level` and have `digit` there, and bucket 0 the keys whose image equals
+//! it. Every key of a bucket is below every key of a bucket that comes
+//! later in (level, digit) order, so the least key is in the first
+//! non-empty bucket; taking it out empties that bucket into lower levels.
+//! An item moves at most once per level (6 levels for 24-bit images) and
+//! mostly once or twice: pushes are O(1) and pops amortised O(levels).
 //! The image matters for speed: sums of move costs that are equal but for
 //! rounding differ in their last bits, and a radix heap on the bits
 //! themselves would take every such variant out with a redistribution of
 //! its own.
 //!
 //! The order is exact: bucket 0 is kept sorted by the keys themselves, so
-//! keys that share an image still come out in order. Among equal keys the last pushed comes out first, which among
-//! states of equal F favours the one found last (usually the deepest).
+//! keys that share an image still come out in order. Among equal keys the
+//! last pushed comes out first, which among states of equal F favours the
+//! one found last (usually the deepest).
 
 /// The coarse image of a key's bits (see the module's documentation).
 #[inline]
@@ -25,13 +30,21 @@ fn coarse(bits: u64) -> u64 {
     bits >> 40
 }
 
+/// Digits of an image, and levels of buckets.
+const DIGIT_BITS: u32 = 4;
+const DIGITS: usize = 1 << DIGIT_BITS;
+const LEVELS: usize = 64 / DIGIT_BITS as usize;
+
 /// A radix heap of `(key, item)`.
 #[derive(Clone, Debug)]
 pub struct RadixHeap<T> {
-    /// `(key bits, item)`; bucket 0 sorted by key, descending (least last).
+    /// `(key bits, item)`: bucket 0, then `(level, digit)` at `1 + level *
+    /// DIGITS + digit`. Bucket 0 is sorted by key, descending (least last).
     buckets: Vec<Vec<(u64, T)>>,
-    /// Bit `i` is set when bucket `i` is not empty.
-    nonempty: u128,
+    /// Bit `level` set when a bucket of that level is not empty.
+    levels: u32,
+    /// Bit `digit` of `digits[level]` set when that bucket is not empty.
+    digits: [u32; LEVELS],
     /// The coarse image of the last key taken out.
     last: u64,
     len: usize,
@@ -46,16 +59,32 @@ impl<T: Copy> Default for RadixHeap<T> {
 impl<T: Copy> RadixHeap<T> {
     pub fn new() -> RadixHeap<T> {
         RadixHeap {
-            buckets: (0..65).map(|_| Vec::new()).collect(),
-            nonempty: 0,
+            buckets: (0..1 + LEVELS * DIGITS).map(|_| Vec::new()).collect(),
+            levels: 0,
+            digits: [0; LEVELS],
             last: 0,
             len: 0,
         }
     }
 
+    /// The bucket of an image, and its level and digit (0, 0 for bucket 0).
     #[inline]
-    fn bucket(&self, q: u64) -> usize {
-        (64 - (q ^ self.last).leading_zeros()) as usize
+    fn bucket(&self, q: u64) -> (usize, usize, usize) {
+        let x = q ^ self.last;
+        if x == 0 {
+            return (0, 0, 0);
+        }
+        let level = ((63 - x.leading_zeros()) / DIGIT_BITS) as usize;
+        let digit = (q >> (level as u32 * DIGIT_BITS)) as usize & (DIGITS - 1);
+        (1 + level * DIGITS + digit, level, digit)
+    }
+
+    /// Puts an item in a bucket other than 0, marking it not empty.
+    #[inline]
+    fn put(&mut self, b: (usize, usize, usize), k: u64, item: T) {
+        self.buckets[b.0].push((k, item));
+        self.levels |= 1 << b.1;
+        self.digits[b.1] |= 1 << b.2;
     }
 
     /// Empties the heap, keeping its memory.
@@ -63,7 +92,8 @@ impl<T: Copy> RadixHeap<T> {
         for b in &mut self.buckets {
             b.clear();
         }
-        self.nonempty = 0;
+        self.levels = 0;
+        self.digits = [0; LEVELS];
         self.last = 0;
         self.len = 0;
     }
@@ -83,11 +113,14 @@ impl<T: Copy> RadixHeap<T> {
     pub fn push(&mut self, key: f64, item: T) {
         let k = key.max(0.0).to_bits();
         let b = self.bucket(coarse(k).max(self.last));
-        match self.buckets[b].last() {
-            Some(&(top, _)) if b == 0 && k > top => self.insert_sorted(k, item),
-            _ => self.buckets[b].push((k, item)),
+        if b.0 == 0 {
+            match self.buckets[0].last() {
+                Some(&(top, _)) if k > top => self.insert_sorted(k, item),
+                _ => self.buckets[0].push((k, item)),
+            }
+        } else {
+            self.put(b, k, item);
         }
-        self.nonempty |= 1 << b;
         self.len += 1;
     }
 
@@ -106,31 +139,37 @@ impl<T: Copy> RadixHeap<T> {
         if self.len == 0 {
             return None;
         }
-        if self.nonempty & 1 == 0 {
+        if self.buckets[0].is_empty() {
             self.redistribute();
         }
         self.len -= 1;
-        let out = self.buckets[0].pop();
-        if self.buckets[0].is_empty() {
-            self.nonempty &= !1;
-        }
-        out.map(|(k, item)| (f64::from_bits(k), item))
+        self.buckets[0]
+            .pop()
+            .map(|(k, item)| (f64::from_bits(k), item))
     }
 
-    /// Empties the lowest non-empty bucket into lower ones, the least image
+    /// Empties the first non-empty bucket into lower ones, the least image
     /// in it becoming the last one taken out (so that it lands in bucket 0,
     /// which is empty before and sorted after).
     fn redistribute(&mut self) {
-        let i = self.nonempty.trailing_zeros() as usize;
-        debug_assert!((1..65).contains(&i), "a non-empty heap has a bucket");
+        let level = self.levels.trailing_zeros() as usize;
+        debug_assert!(level < LEVELS, "a non-empty heap has a bucket");
+        let digit = self.digits[level].trailing_zeros() as usize;
+        let i = 1 + level * DIGITS + digit;
         let mut items = std::mem::take(&mut self.buckets[i]);
-        self.nonempty &= !(1 << i);
+        self.digits[level] &= !(1 << digit);
+        if self.digits[level] == 0 {
+            self.levels &= !(1 << level);
+        }
         // The image is monotone in the key: the least key has the least.
         self.last = coarse(items.iter().map(|x| x.0).min().expect("not empty"));
         for &(k, item) in &items {
             let b = self.bucket(coarse(k));
-            self.buckets[b].push((k, item));
-            self.nonempty |= 1 << b;
+            if b.0 == 0 {
+                self.buckets[0].push((k, item));
+            } else {
+                self.put(b, k, item);
+            }
         }
         // Least key last; the sort is stable, so among equal keys the last
         // pushed stays on top.
@@ -180,6 +219,45 @@ mod tests {
         popped.sort();
         assert_eq!(popped, (0..700).collect::<Vec<_>>());
         assert!(h.is_empty());
+    }
+
+    #[test]
+    fn pops_in_key_order_over_many_levels_and_near_ties() {
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        let mut rand = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let mut h = RadixHeap::new();
+        let mut last = 0.0f64;
+        let (mut pushed, mut popped) = (0u32, 0u32);
+        for round in 0..20_000u32 {
+            // Steps from ulps to a million: keys that share an image, and
+            // keys many digits apart.
+            let r = rand();
+            let step = match r % 4 {
+                0 => 0.0,
+                1 => f64::from_bits(last.to_bits() + r % 1000) - last,
+                2 => (r % 1000) as f64 * 1e-3,
+                _ => (r % 1000) as f64 * 10f64.powi((r >> 10) as i32 % 7),
+            };
+            h.push(last + step, round);
+            pushed += 1;
+            if rand() % 3 != 0 {
+                let (k, _) = h.pop().expect("not empty");
+                assert!(k >= last, "{k} after {last}");
+                last = k;
+                popped += 1;
+            }
+        }
+        while let Some((k, _)) = h.pop() {
+            assert!(k >= last, "{k} after {last}");
+            last = k;
+            popped += 1;
+        }
+        assert_eq!(pushed, popped);
     }
 
     #[test]
