@@ -164,6 +164,49 @@ impl std::fmt::Display for SetupError {
 
 impl std::error::Error for SetupError {}
 
+/// The set bits of a mask of moves, lowest first.
+#[inline]
+fn bits(mut mask: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (mask != 0).then(|| {
+            let dir = mask.trailing_zeros() as usize;
+            mask &= mask - 1;
+            dir
+        })
+    })
+}
+
+/// A cell's column and row by a multiplication instead of a division
+/// (Lemire, Kaser and Kurz, "Faster remainder by direct computation": with
+/// `m = floor(2^64 / cols) + 1`, `id / cols` is the high 64 bits of `m *
+/// id` for every 32-bit `id`); the search does this once per expansion.
+#[derive(Clone, Copy, Debug)]
+struct ColRow {
+    cols: u32,
+    /// `floor(2^64 / cols) + 1`, or 0 for one column.
+    m: u64,
+}
+
+impl ColRow {
+    fn new(cols: u32) -> ColRow {
+        let m = if cols > 1 {
+            u64::MAX / cols as u64 + 1
+        } else {
+            0
+        };
+        ColRow { cols, m }
+    }
+
+    #[inline]
+    fn of(&self, id: CellId) -> (u32, u32) {
+        if self.cols == 1 {
+            return (0, id);
+        }
+        let row = ((self.m as u128 * id as u128) >> 64) as u32;
+        (id - row * self.cols, row)
+    }
+}
+
 /// A label offered to a state: its cost, its time (where time is kept),
 /// the state it comes from, and the column and row of the state's cell
 /// (for H, worked out only if the label is kept).
@@ -275,6 +318,8 @@ pub struct Search {
     last: Expansion,
     /// Whether `step` records each move's outcome in `last`.
     record: bool,
+    /// `Grid::col_row` without a division.
+    col_row: ColRow,
     /// Whether moves are judged by the static obstacles alone
     /// ([`Rules::is_plain`]), so that expansions read their verdicts from
     /// the obstacle masks.
@@ -309,6 +354,7 @@ impl Search {
             last: Expansion::default(),
             record: true,
             plain: false,
+            col_row: ColRow::new(rules.grid.cols),
             jump_points: true,
             jumping: false,
             jump_dirs: Vec::with_capacity(8),
@@ -364,6 +410,7 @@ impl Search {
         self.amax
             .extend((0..=d).map(|h| self.rules.amax_mask((h < d).then_some(h))));
         self.plain = self.rules.is_plain() && headings == 1 && slots == 1;
+        self.col_row = ColRow::new(self.rules.grid.cols);
         self.labels.to_goal = (!self.dijkstra).then(|| self.rules.goal_distance());
         self.jumping = false;
         self.status = Status::NotStarted;
@@ -510,6 +557,7 @@ impl Search {
     fn expand(&mut self, state: StateId, cell: CellId, heading: Option<usize>, g: f64, t: f64) {
         let Search {
             rules,
+            col_row,
             headings,
             slots,
             labels,
@@ -519,7 +567,7 @@ impl Search {
             ..
         } = self;
         let (headings, slots, record) = (*headings, *slots, *record);
-        let (c, r) = rules.grid.col_row(cell);
+        let (c, r) = col_row.of(cell);
         labels.begin(last, state, cell, g, (c as i64, r as i64), t);
         // Where headings are dropped, the start has no heading either and
         // every move is free to take; the initial heading still limits the
@@ -537,10 +585,8 @@ impl Search {
         let inside = table.inside_mask(c, r, rules.grid.cols, rules.grid.rows);
         labels.stats.rejected[Rule::Amax as usize] += (inside & !within_amax).count_ones() as u64;
         // Moves beyond Amax are only visited to record them.
-        let mut moves = if record { inside } else { inside & within_amax };
-        while moves != 0 {
-            let dir = moves.trailing_zeros() as usize;
-            moves &= moves - 1;
+        let moves = if record { inside } else { inside & within_amax };
+        for dir in bits(moves) {
             let (nc, nr) = (
                 c as i64 + table.dx[dir] as i64,
                 r as i64 + table.dy[dir] as i64,
@@ -601,13 +647,14 @@ impl Search {
     fn expand_plain(&mut self, state: StateId, cell: CellId, g: f64) {
         let Search {
             rules,
+            col_row,
             labels,
             last,
             record,
             ..
         } = self;
         let grid = rules.grid;
-        let (c, r) = grid.col_row(cell);
+        let (c, r) = col_row.of(cell);
         labels.begin(last, state, cell, g, (c as i64, r as i64), f64::NAN);
         let table = &*rules.table;
         let inside = table.inside_mask(c, r, grid.cols, grid.rows);
@@ -616,38 +663,40 @@ impl Search {
         let weather = (masks >> 32) as u32 & inside & !restricted;
         labels.stats.rejected[Rule::Restricted as usize] += restricted.count_ones() as u64;
         labels.stats.rejected[Rule::Weather as usize] += weather.count_ones() as u64;
-        let mut moves = if *record {
-            inside
-        } else {
-            inside & !restricted & !weather
-        };
-        while moves != 0 {
-            let dir = moves.trailing_zeros() as usize;
-            moves &= moves - 1;
+        let move_to = |dir: usize| {
             let to = (cell as isize + table.id_delta[dir]) as CellId;
-            let outcome = if restricted >> dir & 1 == 1 {
-                Outcome::Rejected(Rule::Restricted)
-            } else if weather >> dir & 1 == 1 {
-                Outcome::Rejected(Rule::Weather)
-            } else {
-                let (nc, nr) = (
-                    c as i64 + table.dx[dir] as i64,
-                    r as i64 + table.dy[dir] as i64,
-                );
-                let label = Label {
-                    g: g + table.length_nmi[dir],
-                    t: None,
-                    parent: state,
-                    at: (nc, nr),
-                };
-                labels.relax(to, label)
+            let at = (
+                c as i64 + table.dx[dir] as i64,
+                r as i64 + table.dy[dir] as i64,
+            );
+            let label = Label {
+                g: g + table.length_nmi[dir],
+                t: None,
+                parent: state,
+                at,
             };
-            if *record {
+            (to, label)
+        };
+        if *record {
+            for dir in bits(inside) {
+                let (to, label) = move_to(dir);
+                let outcome = if restricted >> dir & 1 == 1 {
+                    Outcome::Rejected(Rule::Restricted)
+                } else if weather >> dir & 1 == 1 {
+                    Outcome::Rejected(Rule::Weather)
+                } else {
+                    labels.relax(to, label)
+                };
                 last.successors.push(Successor {
                     dir: dir as u8,
                     to,
                     outcome,
                 });
+            }
+        } else {
+            for dir in bits(inside & !restricted & !weather) {
+                let (to, label) = move_to(dir);
+                labels.relax(to, label);
             }
         }
         labels.end();
@@ -704,13 +753,14 @@ impl Search {
     fn expand_jump(&mut self, state: StateId, cell: CellId, g: f64) {
         let Search {
             rules,
+            col_row,
             labels,
             last,
             jump_dirs,
             ..
         } = self;
         let grid = rules.grid;
-        let (c, r) = grid.col_row(cell);
+        let (c, r) = col_row.of(cell);
         let (c, r) = (c as i64, r as i64);
         labels.begin(last, state, cell, g, (c, r), f64::NAN);
         let from = (state != START).then(|| {
@@ -799,5 +849,42 @@ impl Search {
         };
         let cost = self.label(state).map_or(0.0, |l| l.0);
         Route { cells, times, cost }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn column_and_row_by_multiplication_match_the_division() {
+        let mut x: u64 = 0x853c_49e6_748f_ea9b;
+        let mut rand = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x as u32
+        };
+        for cols in [
+            1,
+            2,
+            3,
+            7,
+            30,
+            64,
+            481,
+            512,
+            1000,
+            4096,
+            65_535,
+            1 << 20,
+            u32::MAX,
+        ] {
+            let cr = ColRow::new(cols);
+            let edges = [0, 1, cols - 1, cols, u32::MAX - 1, u32::MAX];
+            for id in edges.into_iter().chain((0..10_000).map(|_| rand())) {
+                assert_eq!(cr.of(id), (id % cols, id / cols), "{id} / {cols}");
+            }
+        }
     }
 }
