@@ -178,6 +178,9 @@ impl Traffic {
                 if t < first.1 || t > last.1 {
                     return None;
                 }
+                if pts.len() == 1 {
+                    return Some(first.0); // seen at one instant, `t`
+                }
                 let i = pts.partition_point(|p| p.1 <= t).max(1).min(pts.len() - 1);
                 let (p0, t0) = pts[i - 1];
                 let (p1, t1) = pts[i];
@@ -298,5 +301,16 @@ mod tests {
             t.closest_approach(v2(5.0, 3.0), 0.0, v2(5.0, 3.0), 5.0)
                 .is_none()
         );
+    }
+
+    #[test]
+    fn a_track_of_one_point_is_there_at_its_instant() {
+        let t = Traffic {
+            callsign: "X".into(),
+            motion: Motion::Track(vec![(v2(1.0, 2.0), 5.0)]),
+        };
+        assert_eq!(t.position_at(5.0), Some(v2(1.0, 2.0)));
+        assert_eq!(t.position_at(4.0), None);
+        assert_eq!(t.position_at(6.0), None);
     }
 }
