@@ -1,7 +1,7 @@
 //! The airspace: the grid, the static areas (prohibited, restricted, danger),
 //! adverse weather that moves with its forecast, and other aircraft.
 
-use crate::geometry::{Rect, Shape, TOUCH_EPS, Vec2, closest_approach, v2};
+use crate::geometry::{Rect, Shape, TOUCH_EPS, Vec2, certainly_beyond, closest_approach, v2};
 use serde::{Deserialize, Serialize};
 
 /// The grid over the area. Cell `(col, row)` covers
@@ -130,15 +130,69 @@ impl Weather {
     /// segment is again a straight segment, from `a - offset(ta)` to
     /// `b - offset(tb)`, so one static distance test is exact.
     pub fn clearance(&self, a: Vec2, ta: f64, b: Vec2, tb: f64) -> f64 {
-        let a = a - self.offset_at(ta);
-        let b = b - self.offset_at(tb);
+        let (a, b) = (self.in_own_frame(a, ta), self.in_own_frame(b, tb));
         self.shape.segment_distance(a, b) - self.margin_nmi
+    }
+
+    /// The point `p` at time `t` in the shape's own frame, where the shape
+    /// stands still.
+    #[inline]
+    fn in_own_frame(&self, p: Vec2, t: f64) -> Vec2 {
+        p - self.offset_at(t)
+    }
+
+    /// What [`Weather::may_touch`] needs to know, computed once.
+    pub fn bound(&self) -> WeatherBound {
+        let (centre, radius) = self.shape.bounding_circle();
+        // A polygon's exact test finds crossings by the signs of cross
+        // products, which rounding can get wrong for a segment nearly in
+        // line with an edge however far from it: the exact test may then
+        // say "touches" where a cull would say "clear", so it is not culled.
+        let radius = match self.shape {
+            Shape::Polygon(_) => f64::INFINITY,
+            _ => radius + self.margin_nmi,
+        };
+        WeatherBound {
+            centre,
+            radius,
+            speed_nmi_s: self.velocity_kt.norm() / 3600.0,
+            scale_nmi: centre.amax() + radius,
+        }
+    }
+
+    /// Whether the airplane flying from `a` at `ta` to `b` at `tb` may
+    /// come near enough the weather for [`Weather::clearance`] to say it
+    /// touches; false only when that certainly says "clear", so the exact
+    /// test can be skipped. `bound` is [`Weather::bound`].
+    ///
+    /// In the shape's frame the airplane starts at `a'` and flies a
+    /// segment no longer than `|b - a|` plus the weather's drift
+    /// `speed * (tb - ta)`; every point of it is at least `|a' - centre| -
+    /// that length - radius` from the shape grown by its margin.
+    #[inline]
+    pub fn may_touch(&self, bound: &WeatherBound, a: Vec2, ta: f64, b: Vec2, tb: f64) -> bool {
+        let a_own = self.in_own_frame(a, ta);
+        let reach = bound.radius + TOUCH_EPS + (b - a).norm() + bound.speed_nmi_s * (tb - ta).abs();
+        let scale = a.amax() + a_own.amax() + bound.scale_nmi;
+        !certainly_beyond(a_own - bound.centre, reach, scale)
     }
 
     /// Whether the point `p` is in the weather (with its margin) at time `t`.
     pub fn covers(&self, p: Vec2, t: f64) -> bool {
         self.clearance(p, t, p, t) <= TOUCH_EPS
     }
+}
+
+/// A circle that holds a weather shape grown by its margin, in the shape's
+/// frame, and how fast the shape drifts: for [`Weather::may_touch`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WeatherBound {
+    centre: Vec2,
+    /// Infinite where the shape's test may not be culled.
+    radius: f64,
+    speed_nmi_s: f64,
+    /// The size of the shape's coordinates, for the rounding margin.
+    scale_nmi: f64,
 }
 
 /// How another aircraft moves.
@@ -154,6 +208,28 @@ pub enum Motion {
     /// linearly between them. The aircraft exists only from the first time
     /// to the last (before and after, it is not in this airspace).
     Track(Vec<(Vec2, f64)>),
+}
+
+/// Where an aircraft in linear motion is at time `t`, and its velocity in
+/// nmi/s: the start of [`Traffic::closest_approach`].
+#[inline]
+fn linear_at(position: &Vec2, velocity_kt: &Vec2, epoch_s: f64, t: f64) -> (Vec2, Vec2) {
+    let v = velocity_kt / 3600.0;
+    (position + v * (t - epoch_s), v)
+}
+
+/// How fast another aircraft can move and how large its track's
+/// coordinates are: what [`Traffic::may_come_within`] needs to know,
+/// computed once by [`Traffic::bound`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrafficBound {
+    /// The greatest speed, nmi/s; infinite for a track that jumps (two
+    /// points at one time).
+    max_speed_nmi_s: f64,
+    /// The largest coordinate of a track, nmi, for the rounding margin (0
+    /// for linear motion, whose start the cull computes as the exact test
+    /// does).
+    scale_nmi: f64,
 }
 
 /// Another aircraft, a point.
@@ -210,8 +286,7 @@ impl Traffic {
                 velocity_kt,
                 epoch_s,
             } => {
-                let v = velocity_kt / 3600.0;
-                let other_a = position + v * (ta - epoch_s);
+                let (other_a, v) = linear_at(position, velocity_kt, *epoch_s, ta);
                 let (d, tau) = closest_approach(a - other_a, plane_v - v, dur);
                 Some((d, ta + tau))
             }
@@ -243,6 +318,72 @@ impl Traffic {
                 best
             }
         }
+    }
+
+    /// What [`Traffic::may_come_within`] needs to know, computed once.
+    pub fn bound(&self) -> TrafficBound {
+        match &self.motion {
+            Motion::Linear { velocity_kt, .. } => TrafficBound {
+                max_speed_nmi_s: velocity_kt.norm() / 3600.0,
+                scale_nmi: 0.0,
+            },
+            Motion::Track(pts) => TrafficBound {
+                max_speed_nmi_s: pts
+                    .windows(2)
+                    .map(|w| {
+                        let ((p0, t0), (p1, t1)) = (w[0], w[1]);
+                        if t1 > t0 {
+                            (p1 - p0).norm() / (t1 - t0)
+                        } else {
+                            f64::INFINITY
+                        }
+                    })
+                    .fold(0.0, f64::max),
+                scale_nmi: pts.iter().map(|(p, _)| p.amax()).fold(0.0, f64::max),
+            },
+        }
+    }
+
+    /// Whether this aircraft may come closer than `sep` to an airplane
+    /// flying from `a` at `ta` to `b` at `tb`: false only when
+    /// [`Traffic::closest_approach`] certainly finds no distance below
+    /// `sep`, so that the exact test can be skipped. `bound` is
+    /// [`Traffic::bound`].
+    ///
+    /// Where the aircraft is at `ta` (or, on a track, at the time of its
+    /// life nearest `ta`), it is `r0` from `a`; during the move the
+    /// airplane flies `|b - a|` and the aircraft at most `max_speed * (tb -
+    /// ta)`, so they stay at least `|r0|` minus those apart.
+    #[inline]
+    pub fn may_come_within(
+        &self,
+        bound: &TrafficBound,
+        sep: f64,
+        a: Vec2,
+        ta: f64,
+        b: Vec2,
+        tb: f64,
+    ) -> bool {
+        let other = match &self.motion {
+            Motion::Linear {
+                position,
+                velocity_kt,
+                epoch_s,
+            } => linear_at(position, velocity_kt, *epoch_s, ta).0,
+            Motion::Track(pts) => {
+                let (Some(&(_, first)), Some(&(_, last))) = (pts.first(), pts.last()) else {
+                    return false; // never in the airspace
+                };
+                if tb < first || ta > last {
+                    return false; // not in the airspace during the move
+                }
+                self.position_at(ta.clamp(first, last))
+                    .expect("a time of the track's life")
+            }
+        };
+        let reach = sep + (b - a).norm() + bound.max_speed_nmi_s * (tb - ta).abs();
+        let scale = a.amax() + bound.scale_nmi;
+        !certainly_beyond(a - other, reach, scale)
     }
 }
 
@@ -301,6 +442,164 @@ mod tests {
             t.closest_approach(v2(5.0, 3.0), 0.0, v2(5.0, 3.0), 5.0)
                 .is_none()
         );
+    }
+
+    fn linear(position: Vec2, velocity_kt: Vec2, epoch_s: f64) -> Traffic {
+        Traffic {
+            callsign: "L".into(),
+            motion: Motion::Linear {
+                position,
+                velocity_kt,
+                epoch_s,
+            },
+        }
+    }
+
+    fn track(pts: Vec<(Vec2, f64)>) -> Traffic {
+        Traffic {
+            callsign: "T".into(),
+            motion: Motion::Track(pts),
+        }
+    }
+
+    #[test]
+    fn far_traffic_is_culled_and_near_traffic_is_not() {
+        // 420 kt westbound along y = 30; a 450 kt move of 20 s covers 2.5 nmi.
+        let x = linear(v2(60.0, 30.0), v2(-420.0, 0.0), 0.0);
+        let bound = x.bound();
+        let (a, b) = (v2(1.0, 45.0), v2(3.5, 45.0));
+        // At t = 0 it is 61 nmi away: certainly clear.
+        assert!(!x.may_come_within(&bound, 5.0, a, 0.0, b, 20.0));
+        // When it passes below (x = 2 at ~497 s), 15 nmi off: still clear by 5.
+        assert!(!x.may_come_within(&bound, 5.0, a, 490.0, b, 510.0));
+        // With a separation of 15 nmi it may not be.
+        assert!(x.may_come_within(&bound, 15.0, a, 490.0, b, 510.0));
+        let t = track(vec![(v2(0.0, 0.0), 10.0), (v2(10.0, 0.0), 20.0)]);
+        let tb = t.bound();
+        // Before and after its life: clear whatever the distance.
+        let p = v2(5.0, 0.5);
+        assert!(!t.may_come_within(&tb, 5.0, p, 0.0, p, 9.0));
+        assert!(!t.may_come_within(&tb, 5.0, p, 21.0, p, 30.0));
+        assert!(t.may_come_within(&tb, 5.0, p, 0.0, p, 10.0));
+        assert!(!t.may_come_within(&tb, 5.0, v2(50.0, 0.0), 0.0, v2(50.0, 0.0), 30.0));
+        // A track that jumps has no speed bound: never culled while it exists.
+        let j = track(vec![(v2(0.0, 0.0), 10.0), (v2(900.0, 0.0), 10.0)]);
+        assert!(j.may_come_within(&j.bound(), 5.0, p, 0.0, p, 10.0));
+        assert!(j.may_come_within(&j.bound(), 5.0, p, 5.0, p, 10.0));
+    }
+
+    #[test]
+    fn far_weather_is_culled_and_polygons_are_not() {
+        let mut w = Weather {
+            name: "cb".into(),
+            shape: Shape::Circle {
+                center: v2(34.0, 40.0),
+                radius: 5.0,
+            },
+            velocity_kt: v2(-20.0, 0.0),
+            margin_nmi: 1.0,
+            epoch_s: 0.0,
+        };
+        let (a, b) = (v2(1.0, 45.0), v2(3.0, 45.0));
+        assert!(!w.may_touch(&w.bound(), a, 0.0, b, 16.0));
+        // After 5000 s the cell has drifted 27.8 nmi west, onto the move.
+        assert!(w.may_touch(&w.bound(), a, 5000.0, b, 5016.0));
+        assert!(w.clearance(a, 5000.0, b, 5016.0) <= TOUCH_EPS);
+        w.shape = Shape::Polygon(vec![v2(30.0, 40.0), v2(38.0, 40.0), v2(34.0, 44.0)]);
+        assert!(w.may_touch(&w.bound(), a, 0.0, b, 16.0));
+    }
+
+    use proptest::prelude::*;
+
+    fn point() -> impl Strategy<Value = Vec2> {
+        (-40.0..40.0f64, -40.0..40.0f64).prop_map(|(x, y)| v2(x, y))
+    }
+
+    fn any_traffic() -> impl Strategy<Value = Traffic> {
+        prop_oneof![
+            (point(), point(), -100.0..100.0f64).prop_map(|(p, v, e)| linear(p, v * 20.0, e)),
+            prop::collection::vec((point(), 0.1..60.0f64), 1..5).prop_map(|pts| {
+                let mut t = -50.0;
+                track(
+                    pts.into_iter()
+                        .map(|(p, dt)| {
+                            t += dt;
+                            (p, t)
+                        })
+                        .collect(),
+                )
+            }),
+        ]
+    }
+
+    fn any_shape() -> impl Strategy<Value = Shape> {
+        prop_oneof![
+            (point(), 0.1..10.0f64).prop_map(|(center, radius)| Shape::Circle { center, radius }),
+            (point(), 0.1..10.0f64, 0.1..10.0f64).prop_map(|(min, w, h)| Shape::Rect(Rect {
+                min,
+                max: min + v2(w, h)
+            })),
+            prop::collection::vec((0..20u32, 0..20u32), 1..6).prop_map(|cells| Shape::Cells {
+                cells: cells.into_iter().map(|(c, r)| [c, r]).collect(),
+                cell_nmi: 2.0,
+            }),
+        ]
+    }
+
+    proptest! {
+        /// Whenever the cull says "clear", the exact closest approach is at
+        /// least the separation; the samples are drawn near the boundary
+        /// (the separation is the cull's reach less a little).
+        #[test]
+        fn traffic_cull_says_clear_only_when_it_is(
+            x in any_traffic(),
+            a in point(),
+            step in point(),
+            ta in -100.0..200.0f64,
+            dur in 0.0..40.0f64,
+            shrink in 0.0..1.0f64,
+        ) {
+            let b = a + step / 8.0;
+            let bound = x.bound();
+            let exact = x.closest_approach(a, ta, b, ta + dur);
+            for sep in [1.0, 5.0, 20.0] {
+                if !x.may_come_within(&bound, sep, a, ta, b, ta + dur) {
+                    prop_assert!(exact.is_none_or(|(d, _)| d >= sep), "{exact:?} < {sep}");
+                }
+            }
+            // The largest separation the cull still clears, less `shrink`.
+            if let Some((d, _)) = exact {
+                let sep = d * (1.0 - shrink * 1e-3);
+                if !x.may_come_within(&bound, sep, a, ta, b, ta + dur) {
+                    prop_assert!(d >= sep);
+                }
+            }
+        }
+
+        /// Whenever the weather cull says "clear", the exact clearance is
+        /// above the touching tolerance.
+        #[test]
+        fn weather_cull_says_clear_only_when_it_is(
+            shape in any_shape(),
+            velocity in point(),
+            margin in 0.0..3.0f64,
+            a in point(),
+            step in point(),
+            ta in -100.0..2000.0f64,
+            dur in 0.0..40.0f64,
+        ) {
+            let w = Weather {
+                name: "w".into(),
+                shape,
+                velocity_kt: velocity,
+                margin_nmi: margin,
+                epoch_s: 10.0,
+            };
+            let b = a + step / 8.0;
+            if !w.may_touch(&w.bound(), a, ta, b, ta + dur) {
+                prop_assert!(w.clearance(a, ta, b, ta + dur) > TOUCH_EPS);
+            }
+        }
     }
 
     #[test]

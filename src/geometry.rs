@@ -99,6 +99,26 @@ pub fn closest_approach(r0: Vec2, w: Vec2, duration: f64) -> (f64, f64) {
     ((r0 + w * tau).norm(), tau)
 }
 
+/// The relative margin of the conservative culls ([`certainly_beyond`]):
+/// some seven orders of magnitude above the rounding errors of the exact
+/// tests they stand in for (a few ulps, 1e-16, of the magnitudes those
+/// compute with), so that a cull skips a test only where its answer is
+/// certainly "clear".
+pub const CULL_EPS: f64 = 1e-9;
+
+/// Whether `|r0| > reach` with room to spare: by `CULL_EPS * (1 + reach +
+/// scale)`, where `scale` bounds the coordinates that the exact test this
+/// stands in for computes with. Compares squares (no square root); false
+/// when anything is NaN.
+///
+/// The culls use it for a thing at `r0` from the airplane at the start of
+/// a move, where `reach` bounds how much nearer the two can get during it.
+#[inline]
+pub fn certainly_beyond(r0: Vec2, reach: f64, scale: f64) -> bool {
+    let bound = reach + CULL_EPS * (1.0 + reach + scale);
+    r0.norm_squared() > bound * bound
+}
+
 /// An axis-aligned rectangle, closed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rect {
@@ -220,6 +240,23 @@ impl Shape {
                 let mut r = bbox_of(cells.iter().map(|c| v2(c[0] as f64 * s, c[1] as f64 * s)));
                 r.max += v2(s, s);
                 r
+            }
+        }
+    }
+
+    /// A circle that holds the shape: `(centre, radius)`. The radius may
+    /// fall short of the farthest point by rounding (a few ulps).
+    pub fn bounding_circle(&self) -> (Vec2, f64) {
+        match self {
+            Shape::Circle { center, radius } => (*center, *radius),
+            Shape::Polygon(pts) => {
+                let b = self.bbox();
+                let c = (b.min + b.max) / 2.0;
+                (c, pts.iter().map(|p| (p - c).norm()).fold(0.0, f64::max))
+            }
+            Shape::Rect(_) | Shape::Cells { .. } => {
+                let b = self.bbox();
+                ((b.min + b.max) / 2.0, (b.max - b.min).norm() / 2.0)
             }
         }
     }
@@ -407,6 +444,39 @@ mod tests {
             v2(1.0, 0.0),
             v2(0.0, 1.0)
         ]));
+    }
+
+    #[test]
+    fn bounding_circles_hold_their_shapes() {
+        let shapes = [
+            Shape::Circle {
+                center: v2(3.0, 4.0),
+                radius: 2.0,
+            },
+            Shape::Rect(Rect {
+                min: v2(1.0, 1.0),
+                max: v2(4.0, 2.0),
+            }),
+            Shape::Polygon(vec![v2(0.0, 0.0), v2(4.0, 0.0), v2(0.0, 4.0)]),
+            Shape::Cells {
+                cells: vec![[0, 0], [3, 1]],
+                cell_nmi: 2.0,
+            },
+        ];
+        for s in shapes {
+            let (c, r) = s.bounding_circle();
+            let b = s.bbox();
+            for p in [b.min, b.max, v2(b.min.x, b.max.y), v2(b.max.x, b.min.y)] {
+                if s.point_distance(p) == 0.0 {
+                    assert!((p - c).norm() <= r + 1e-12, "{s:?}");
+                }
+            }
+            // Nothing beyond the circle is in the shape.
+            assert!(s.point_distance(c + v2(r + 1e-6, 0.0)) > 0.0);
+        }
+        assert!(certainly_beyond(v2(3.0, 4.0), 4.9, 100.0));
+        assert!(!certainly_beyond(v2(3.0, 4.0), 5.0, 0.0));
+        assert!(!certainly_beyond(v2(3.0, 4.0), f64::NAN, 0.0));
     }
 
     #[test]

@@ -89,7 +89,7 @@ pub fn min_separation(rules: &Rules, route: &Route) -> Option<Separation> {
             });
         }
     };
-    for x in rules.traffic.iter() {
+    for x in rules.traffic() {
         if pts.len() == 1 {
             if let Some(p) = x.position_at(route.times[0]) {
                 consider((p - pts[0]).norm(), route.times[0], &x.callsign);
@@ -182,7 +182,7 @@ pub fn relaxations(rules: &Rules, dijkstra: bool) -> Result<Relaxations, SetupEr
     }
 
     // Separation: continuous, so bisection.
-    if !rules.traffic.is_empty() && rules.limits.separation_nmi > 0.0 {
+    if rules.traffic().len() != 0 && rules.limits.separation_nmi > 0.0 {
         let with_sep = |s: f64| {
             let mut r = rules.clone();
             r.limits.separation_nmi = s;

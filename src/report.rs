@@ -200,7 +200,7 @@ pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
                     "  separation: {}",
                     match x.separation_nmi {
                         Some(d) => format!("{d:.2} nmi or less"),
-                        None if rules.traffic.is_empty() => "n/a (no traffic)".into(),
+                        None if rules.traffic().len() == 0 => "n/a (no traffic)".into(),
                         None => "none works".into(),
                     }
                 );

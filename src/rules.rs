@@ -15,7 +15,7 @@
 //! Its cost is `length + turn_weight * turn_deg + deviation_weight * length *
 //! deviation(end node)`, all in nmi-equivalents.
 
-use crate::airspace::{CellId, Grid, Traffic, Weather};
+use crate::airspace::{CellId, Grid, Traffic, TrafficBound, Weather, WeatherBound};
 use crate::geometry::{
     Shape, TOUCH_EPS, Vec2, angle_between_deg, heading_vec, point_segment_distance, v2,
 };
@@ -342,9 +342,12 @@ pub struct Rules {
     pub moves: Arc<Moves>,
     pub table: Arc<MoveTable>,
     obstacles: Arc<StaticObstacles>,
-    /// Weather that moves (static weather is compiled into the obstacles).
-    pub moving_weather: Arc<[Weather]>,
-    pub traffic: Arc<[Traffic]>,
+    /// Weather that moves (static weather is compiled into the obstacles),
+    /// with the bounds that cull its tests ([`Weather::may_touch`]).
+    moving_weather: Arc<[(Weather, WeatherBound)]>,
+    /// Other aircraft, with the bounds that cull their tests
+    /// ([`Traffic::may_come_within`]).
+    traffic: Arc<[(Traffic, TrafficBound)]>,
     pub limits: Limits,
     pub cost: CostWeights,
     pub speed_kt: f64,
@@ -381,9 +384,12 @@ impl Rules {
             s.restricted.iter().map(|a| &a.shape),
             weather.iter().filter(|w| !w.is_moving()),
         ));
-        let moving_weather: Arc<[Weather]> =
-            weather.iter().filter(|w| w.is_moving()).cloned().collect();
-        let traffic: Arc<[Traffic]> = traffic.iter().cloned().collect();
+        let moving_weather: Arc<[_]> = weather
+            .iter()
+            .filter(|w| w.is_moving())
+            .map(|w| (w.clone(), w.bound()))
+            .collect();
+        let traffic: Arc<[_]> = traffic.iter().map(|x| (x.clone(), x.bound())).collect();
         let start = grid.cell_at(s.aircraft.start).expect("validated gate");
         let goal = grid.cell_at(s.aircraft.goal).expect("validated gate");
         let time = (!moving_weather.is_empty() || !traffic.is_empty()).then_some(TimeSlots {
@@ -411,6 +417,17 @@ impl Rules {
 
     pub fn static_obstacles(&self) -> &StaticObstacles {
         &self.obstacles
+    }
+
+    /// The weather that moves (static weather is compiled into
+    /// [`Rules::static_obstacles`]).
+    pub fn moving_weather(&self) -> impl ExactSizeIterator<Item = &Weather> + Clone {
+        self.moving_weather.iter().map(|(w, _)| w)
+    }
+
+    /// The other aircraft.
+    pub fn traffic(&self) -> impl ExactSizeIterator<Item = &Traffic> + Clone {
+        self.traffic.iter().map(|(x, _)| x)
     }
 
     /// Whether the heading flown into a cell matters to any rule or cost
@@ -590,17 +607,16 @@ impl Rules {
         let length_nmi = self.table.length_nmi[dir];
         if self.time.is_some() {
             let tb = t + length_nmi / self.speed_nmi_s();
-            if self
-                .moving_weather
-                .iter()
-                .any(|w| w.clearance(a, t, b, tb) <= TOUCH_EPS)
-            {
+            if self.moving_weather.iter().any(|(w, bound)| {
+                w.may_touch(bound, a, t, b, tb) && w.clearance(a, t, b, tb) <= TOUCH_EPS
+            }) {
                 return Err(Rule::Weather);
             }
             let sep = self.limits.separation_nmi;
-            if self.traffic.iter().any(|x| {
-                x.closest_approach(a, t, b, tb)
-                    .is_some_and(|(dist, _)| dist < sep)
+            if self.traffic.iter().any(|(x, bound)| {
+                x.may_come_within(bound, sep, a, t, b, tb)
+                    && x.closest_approach(a, t, b, tb)
+                        .is_some_and(|(dist, _)| dist < sep)
             }) {
                 return Err(Rule::Separation);
             }
@@ -620,13 +636,12 @@ impl Rules {
     /// = goal): no traffic closer than the separation limit, no weather.
     pub fn check_start(&self) -> Result<(), Rule> {
         let p = self.grid.centre(self.start);
-        if self.moving_weather.iter().any(|w| w.covers(p, self.t0)) {
+        if self.moving_weather().any(|w| w.covers(p, self.t0)) {
             return Err(Rule::Weather);
         }
         let sep = self.limits.separation_nmi;
         if self
-            .traffic
-            .iter()
+            .traffic()
             .any(|x| x.position_at(self.t0).is_some_and(|q| (q - p).norm() < sep))
         {
             return Err(Rule::Separation);
@@ -701,4 +716,74 @@ pub struct Terms {
     pub deviation_cost: f64,
     /// G + A + D.
     pub total: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::random::{RandomSpec, random_scenario};
+
+    /// The rules' verdict on weather and separation, by the exact tests
+    /// alone (no culls).
+    fn exact_verdict(rules: &Rules, a: Vec2, t: f64, b: Vec2, tb: f64) -> Option<Rule> {
+        let sep = rules.limits.separation_nmi;
+        if rules
+            .moving_weather()
+            .any(|w| w.clearance(a, t, b, tb) <= TOUCH_EPS)
+        {
+            Some(Rule::Weather)
+        } else if rules.traffic().any(|x| {
+            x.closest_approach(a, t, b, tb)
+                .is_some_and(|(d, _)| d < sep)
+        }) {
+            Some(Rule::Separation)
+        } else {
+            None
+        }
+    }
+
+    #[test]
+    fn culled_verdicts_are_the_exact_verdicts() {
+        let mut rejected = [0u32; Rule::ALL.len()];
+        for seed in 1..=4 {
+            let spec = RandomSpec {
+                seed,
+                cols: 30,
+                rows: 30,
+                restricted: 2,
+                weather: 4,
+                traffic: 20,
+            };
+            let Some(s) = random_scenario(&spec) else {
+                continue;
+            };
+            let mut rules = Rules::for_scenario(&s);
+            for sep in [1.0, 5.0, 12.0] {
+                rules.limits.separation_nmi = sep;
+                for cell in 0..rules.grid.cell_count() as CellId {
+                    for dir in 0..rules.moves.len() {
+                        let Some(to) = rules.target(cell, dir) else {
+                            continue;
+                        };
+                        let (a, b) = (rules.grid.centre(cell), rules.grid.centre(to));
+                        for t in [0.0, 97.0, 233.5, 401.0] {
+                            let got = rules.check_after_turn(cell, a, dir, b, t, 0.0).err();
+                            let tb = t + rules.table.length_nmi[dir] / rules.speed_nmi_s();
+                            let want = match rules.static_obstacles().blocks(cell, dir) {
+                                Some(rule) => Some(rule),
+                                None => exact_verdict(&rules, a, t, b, tb),
+                            };
+                            assert_eq!(got, want, "seed {seed} cell {cell} dir {dir} t {t}");
+                            if let Some(rule) = got {
+                                rejected[rule as usize] += 1;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // The comparison saw both kinds of rejection, and clear moves.
+        assert!(rejected[Rule::Weather as usize] > 100);
+        assert!(rejected[Rule::Separation as usize] > 100);
+    }
 }
