@@ -547,6 +547,12 @@ mod tests {
     }
 
     proptest! {
+        // A failure is turned into a plain test below, not kept in a file.
+        #![proptest_config(ProptestConfig {
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        })]
+
         /// Whenever the cull says "clear", the exact closest approach is at
         /// least the separation; the samples are drawn near the boundary
         /// (the separation is the cull's reach less a little).
@@ -600,6 +606,28 @@ mod tests {
                 prop_assert!(w.clearance(a, ta, b, ta + dur) > TOUCH_EPS);
             }
         }
+    }
+
+    /// A case the weather property once failed on (a move of no duration
+    /// through a still circle): the cull must not clear it.
+    #[test]
+    fn weather_cull_on_a_move_of_no_duration() {
+        let w = Weather {
+            name: "w".into(),
+            shape: Shape::Circle {
+                center: v2(28.439728193705356, 21.225331883272666),
+                radius: 2.596677394153146,
+            },
+            velocity_kt: v2(0.0, 0.0),
+            margin_nmi: 2.586418628860481,
+            epoch_s: 10.0,
+        };
+        let a = v2(35.049393226745046, 13.117367794373155);
+        let b = a + v2(-30.86295273917994, 35.15377139854511) / 8.0;
+        // The segment passes through the grown circle...
+        assert!(w.clearance(a, 0.0, b, 0.0) <= TOUCH_EPS);
+        // ...so the cull must leave it to the exact test.
+        assert!(w.may_touch(&w.bound(), a, 0.0, b, 0.0));
     }
 
     #[test]
