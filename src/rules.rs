@@ -264,15 +264,28 @@ pub struct TimeSlots {
     pub slots: u32,
 }
 
+/// The most moves a neighbourhood has (32 directions), the bits of a move
+/// mask.
+pub const MAX_MOVES: usize = 32;
+
+/// One move laid on a grid.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct MoveStep {
+    pub dx: i32,
+    pub dy: i32,
+    /// The change of cell id.
+    pub id_delta: isize,
+    pub length_nmi: f64,
+}
+
 /// The moves laid on one grid: for each direction, the change of cell id
 /// and the cell ids its footprint adds to the origin's, so that the hot loop
 /// does no division and no bounds check per footprint cell.
 #[derive(Debug)]
 pub struct MoveTable {
-    pub dx: Vec<i32>,
-    pub dy: Vec<i32>,
-    pub id_delta: Vec<isize>,
-    pub length_nmi: Vec<f64>,
+    /// Indexed by direction; the first `len` are the neighbourhood's.
+    steps: [MoveStep; MAX_MOVES],
+    len: usize,
     /// The longest step along either axis: a cell at least this far from
     /// every edge has all its moves inside the grid.
     pub reach: u32,
@@ -282,21 +295,22 @@ pub struct MoveTable {
 
 impl MoveTable {
     fn new(grid: &Grid, moves: &Moves) -> MoveTable {
+        assert!(moves.len() <= MAX_MOVES, "a move mask has 32 bits");
         let cols = grid.cols as isize;
         let mut t = MoveTable {
-            dx: Vec::new(),
-            dy: Vec::new(),
-            id_delta: Vec::new(),
-            length_nmi: Vec::new(),
+            steps: [MoveStep::default(); MAX_MOVES],
+            len: moves.len(),
             reach: 0,
             foot: Vec::new(),
             foot_start: vec![0],
         };
-        for m in &moves.moves {
-            t.dx.push(m.dx);
-            t.dy.push(m.dy);
-            t.id_delta.push(m.dy as isize * cols + m.dx as isize);
-            t.length_nmi.push(m.len * grid.cell_nmi);
+        for (step, m) in t.steps.iter_mut().zip(&moves.moves) {
+            *step = MoveStep {
+                dx: m.dx,
+                dy: m.dy,
+                id_delta: m.dy as isize * cols + m.dx as isize,
+                length_nmi: m.len * grid.cell_nmi,
+            };
             t.reach = t.reach.max(m.dx.unsigned_abs()).max(m.dy.unsigned_abs());
             t.foot.extend(
                 m.footprint
@@ -308,18 +322,26 @@ impl MoveTable {
         t
     }
 
+    /// The move `dir` (below [`MAX_MOVES`]; the index wraps, so that the
+    /// hot loops need no bounds check).
+    #[inline(always)]
+    pub fn step(&self, dir: usize) -> &MoveStep {
+        &self.steps[dir % MAX_MOVES]
+    }
+
     /// Bit `dir` set for every move from `(c, r)` that ends inside a grid of
     /// `cols x rows`.
     #[inline]
     pub fn inside_mask(&self, c: u32, r: u32, cols: u32, rows: u32) -> u32 {
         let k = self.reach;
         if c >= k && r >= k && c + k < cols && r + k < rows {
-            return (1u64 << self.dx.len()).wrapping_sub(1) as u32;
+            return (1u64 << self.len).wrapping_sub(1) as u32;
         }
         let (c, r) = (c as i64, r as i64);
-        (0..self.dx.len())
+        (0..self.len)
             .filter(|&d| {
-                let (nc, nr) = (c + self.dx[d] as i64, r + self.dy[d] as i64);
+                let s = &self.steps[d];
+                let (nc, nr) = (c + s.dx as i64, r + s.dy as i64);
                 nc >= 0 && nr >= 0 && nc < cols as i64 && nr < rows as i64
             })
             .fold(0, |m, d| m | 1 << d)
@@ -615,7 +637,7 @@ impl Rules {
         if let Some(rule) = self.obstacles.blocks(cell, dir) {
             return Err(rule);
         }
-        let length_nmi = self.table.length_nmi[dir];
+        let length_nmi = self.table.step(dir).length_nmi;
         if self.time.is_some() {
             let tb = t + length_nmi / self.speed_nmi_s();
             if self.moving_weather.iter().any(|(w, bound)| {
@@ -779,7 +801,7 @@ mod tests {
                         let (a, b) = (rules.grid.centre(cell), rules.grid.centre(to));
                         for t in [0.0, 97.0, 233.5, 401.0] {
                             let got = rules.check_after_turn(cell, a, dir, b, t, 0.0).err();
-                            let tb = t + rules.table.length_nmi[dir] / rules.speed_nmi_s();
+                            let tb = t + rules.table.step(dir).length_nmi / rules.speed_nmi_s();
                             let want = match rules.static_obstacles().blocks(cell, dir) {
                                 Some(rule) => Some(rule),
                                 None => exact_verdict(&rules, a, t, b, tb),

@@ -270,12 +270,12 @@ impl Labels {
     /// state's record.
     #[inline(always)]
     fn relax(&mut self, id: StateId, l: Label) -> Outcome {
-        let generation = self.generation;
+        let open = self.generation << 1;
         let rec = &mut self.recs[id as usize];
-        let fresh = rec.stamp >> 1 != generation;
-        if !fresh && rec.stamp & 1 == 1 {
+        if rec.stamp == open | 1 {
             return Outcome::Closed(id);
         }
+        let fresh = rec.stamp != open;
         // The label's time is read only on a tie of cost (it is another
         // array).
         let times = &self.times;
@@ -286,7 +286,7 @@ impl Labels {
         *rec = Rec {
             g: l.g,
             parent: l.parent,
-            stamp: generation << 1,
+            stamp: open,
         };
         if let Some(t) = l.t {
             self.times[id as usize] = t;
@@ -587,11 +587,9 @@ impl Search {
         // Moves beyond Amax are only visited to record them.
         let moves = if record { inside } else { inside & within_amax };
         for dir in bits(moves) {
-            let (nc, nr) = (
-                c as i64 + table.dx[dir] as i64,
-                r as i64 + table.dy[dir] as i64,
-            );
-            let to = (cell as isize + table.id_delta[dir]) as CellId;
+            let step = table.step(dir);
+            let (nc, nr) = (c as i64 + step.dx as i64, r as i64 + step.dy as i64);
+            let to = (cell as isize + step.id_delta) as CellId;
             let checked = if within_amax >> dir & 1 == 0 {
                 Err(Rule::Amax)
             } else {
@@ -664,13 +662,11 @@ impl Search {
         labels.stats.rejected[Rule::Restricted as usize] += restricted.count_ones() as u64;
         labels.stats.rejected[Rule::Weather as usize] += weather.count_ones() as u64;
         let move_to = |dir: usize| {
-            let to = (cell as isize + table.id_delta[dir]) as CellId;
-            let at = (
-                c as i64 + table.dx[dir] as i64,
-                r as i64 + table.dy[dir] as i64,
-            );
+            let step = table.step(dir);
+            let to = (cell as isize + step.id_delta) as CellId;
+            let at = (c as i64 + step.dx as i64, r as i64 + step.dy as i64);
             let label = Label {
-                g: g + table.length_nmi[dir],
+                g: g + step.length_nmi,
                 t: None,
                 parent: state,
                 at,
