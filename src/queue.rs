@@ -173,7 +173,10 @@ impl<T: Copy> RadixHeap<T> {
         }
         // Least key last; the sort is stable, so among equal keys the last
         // pushed stays on top.
-        self.buckets[0].sort_by_key(|x| std::cmp::Reverse(x.0));
+        let b0 = &mut self.buckets[0];
+        if !b0.is_sorted_by(|x, y| x.0 >= y.0) {
+            b0.sort_by_key(|x| std::cmp::Reverse(x.0));
+        }
         // Keep the emptied bucket's memory for later.
         items.clear();
         self.buckets[i] = items;
