@@ -30,6 +30,26 @@ fn coarse(bits: u64) -> u64 {
     bits >> 40
 }
 
+/// Sorts items by key, descending, stably. Bucket 0 after a
+/// redistribution is mostly a few items, often in order already: an
+/// insertion sort does those without the general sort's setup.
+#[inline]
+fn sort_descending<T: Copy>(items: &mut [(u64, T)]) {
+    if items.len() > 16 {
+        items.sort_by_key(|x| std::cmp::Reverse(x.0));
+        return;
+    }
+    for i in 1..items.len() {
+        let x = items[i];
+        let mut j = i;
+        while j > 0 && items[j - 1].0 < x.0 {
+            items[j] = items[j - 1];
+            j -= 1;
+        }
+        items[j] = x;
+    }
+}
+
 /// Digits of an image, and levels of buckets.
 const DIGIT_BITS: u32 = 4;
 const DIGITS: usize = 1 << DIGIT_BITS;
@@ -173,10 +193,7 @@ impl<T: Copy> RadixHeap<T> {
         }
         // Least key last; the sort is stable, so among equal keys the last
         // pushed stays on top.
-        let b0 = &mut self.buckets[0];
-        if !b0.is_sorted_by(|x, y| x.0 >= y.0) {
-            b0.sort_by_key(|x| std::cmp::Reverse(x.0));
-        }
+        sort_descending(&mut self.buckets[0]);
         // Keep the emptied bucket's memory for later.
         items.clear();
         self.buckets[i] = items;

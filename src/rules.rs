@@ -87,11 +87,12 @@ pub struct StaticObstacles {
     /// margins), so that a move is blocked exactly when a cell of its
     /// footprint is: what jump point search needs.
     cells_only: bool,
-    /// `masks[cell] >> dir & 1`: the move `dir` from `cell` touches a
-    /// static area (an obstacle cell in its footprint, or a shape);
-    /// `masks[cell] >> (32 + dir) & 1`: likewise for static weather (grown
-    /// by its margin). One load judges every move from a cell.
-    masks: Vec<u64>,
+    /// For every cell, a bit per move that touches a static area (an
+    /// obstacle cell in its footprint, or a shape) and, above those, a bit
+    /// per move that touches static weather (grown by its margin): one
+    /// load judges every move from a cell. As narrow as the neighbourhood
+    /// allows, to keep the array small (see [`Self::masks`]).
+    masks: Masks,
     /// The free cells as bits, for jump point search, made when first
     /// asked for.
     jump_bits: std::sync::OnceLock<crate::jump::JumpBits>,
@@ -143,11 +144,7 @@ impl StaticObstacles {
         for (b, w) in blocked_cells.0.iter_mut().zip(&weather_cells.0) {
             *b |= w;
         }
-        let masks = restricted
-            .iter()
-            .zip(&weather)
-            .map(|(&r, &w)| r as u64 | (w as u64) << 32)
-            .collect();
+        let masks = Masks::new(moves.len(), &restricted, &weather);
         StaticObstacles {
             blocked_cells,
             cells_only,
@@ -185,19 +182,56 @@ impl StaticObstacles {
     /// for every move at once.
     #[inline]
     pub fn masks(&self, cell: CellId) -> u64 {
-        self.masks[cell as usize]
+        self.masks.get(cell as usize)
     }
 
     /// The static rule the move `dir` from `cell` breaks, if any.
     #[inline]
     pub fn blocks(&self, cell: CellId, dir: usize) -> Option<Rule> {
-        let m = self.masks[cell as usize];
+        let m = self.masks(cell);
         if m >> dir & 1 == 1 {
             Some(Rule::Restricted)
         } else if m >> (32 + dir) & 1 == 1 {
             Some(Rule::Weather)
         } else {
             None
+        }
+    }
+}
+
+/// The obstacle masks of [`StaticObstacles`]: `d` bits for the restricted
+/// moves, then `d` for the weather, `d` the number of moves (8, 16 or 32).
+#[derive(Debug)]
+enum Masks {
+    D8(Vec<u16>),
+    D16(Vec<u32>),
+    D32(Vec<u64>),
+}
+
+impl Masks {
+    fn new(moves: usize, restricted: &[u32], weather: &[u32]) -> Masks {
+        let pairs = restricted.iter().zip(weather);
+        match moves {
+            0..=8 => Masks::D8(pairs.map(|(&r, &w)| (r | w << 8) as u16).collect()),
+            9..=16 => Masks::D16(pairs.map(|(&r, &w)| r | w << 16).collect()),
+            _ => Masks::D32(pairs.map(|(&r, &w)| r as u64 | (w as u64) << 32).collect()),
+        }
+    }
+
+    /// The masks of cell `i`, the restricted moves in bits 0..32 and the
+    /// weather in bits 32..64.
+    #[inline]
+    fn get(&self, i: usize) -> u64 {
+        match self {
+            Masks::D8(m) => {
+                let x = m[i] as u64;
+                x & 0xff | (x >> 8) << 32
+            }
+            Masks::D16(m) => {
+                let x = m[i] as u64;
+                x & 0xffff | (x >> 16) << 32
+            }
+            Masks::D32(m) => m[i],
         }
     }
 }

@@ -240,10 +240,10 @@ impl Labels {
     }
 
     /// Counts an expansion of `state` (in the cell at column and row `at`)
-    /// and starts its record.
+    /// and, when recording (`last`), starts its record.
     fn begin(
         &mut self,
-        last: &mut Expansion,
+        last: Option<&mut Expansion>,
         state: StateId,
         cell: CellId,
         g: f64,
@@ -251,6 +251,9 @@ impl Labels {
         t: f64,
     ) {
         self.stats.expanded += 1;
+        let Some(last) = last else {
+            return; // not recording
+        };
         last.state = state;
         last.cell = cell;
         last.g = g;
@@ -435,7 +438,8 @@ impl Search {
         matches!(self.status, Status::Found(_) | Status::Exhausted)
     }
 
-    /// The last expansion reported by [`Search::step`].
+    /// The last expansion reported by [`Search::step`] ([`Search::run`]
+    /// records none).
     pub fn last_expansion(&self) -> &Expansion {
         &self.last
     }
@@ -568,7 +572,14 @@ impl Search {
         } = self;
         let (headings, slots, record) = (*headings, *slots, *record);
         let (c, r) = col_row.of(cell);
-        labels.begin(last, state, cell, g, (c as i64, r as i64), t);
+        labels.begin(
+            record.then_some(&mut *last),
+            state,
+            cell,
+            g,
+            (c as i64, r as i64),
+            t,
+        );
         // Where headings are dropped, the start has no heading either and
         // every move is free to take; the initial heading still limits the
         // first move, which the rules check with `incoming = None`.
@@ -653,7 +664,14 @@ impl Search {
         } = self;
         let grid = rules.grid;
         let (c, r) = col_row.of(cell);
-        labels.begin(last, state, cell, g, (c as i64, r as i64), f64::NAN);
+        labels.begin(
+            record.then_some(&mut *last),
+            state,
+            cell,
+            g,
+            (c as i64, r as i64),
+            f64::NAN,
+        );
         let table = &*rules.table;
         let inside = table.inside_mask(c, r, grid.cols, grid.rows);
         let masks = rules.static_obstacles().masks(cell);
@@ -752,13 +770,14 @@ impl Search {
             col_row,
             labels,
             last,
+            record,
             jump_dirs,
             ..
         } = self;
         let grid = rules.grid;
         let (c, r) = col_row.of(cell);
         let (c, r) = (c as i64, r as i64);
-        labels.begin(last, state, cell, g, (c, r), f64::NAN);
+        labels.begin(record.then_some(last), state, cell, g, (c, r), f64::NAN);
         let from = (state != START).then(|| {
             let p = labels.recs[state as usize].parent;
             let pc = if p == START { rules.start } else { p };
