@@ -729,7 +729,7 @@ impl Search {
         if self.status == Status::NotStarted && self.jump_points && self.can_jump() {
             self.jumping = true;
             while let Step::Expanded(_) = self.step() {}
-            if self.route().is_none() {
+            if !matches!(self.status, Status::Found(_)) {
                 let rules = self.rules.clone();
                 self.reset(rules).expect("the same query fitted before");
             }
@@ -822,31 +822,39 @@ impl Search {
 
     /// The best known route from the start to a reached state.
     pub fn route_to(&self, state: StateId) -> Route {
-        let mut ids = vec![state];
-        let mut s = state;
-        while s != START {
-            s = self.labels.recs[s as usize].parent;
-            debug_assert_ne!(s, NONE);
-            ids.push(s);
-        }
+        // Each buffer is made at its final size: a plan allocates its route
+        // and nothing else.
+        let parent = |s: StateId| self.labels.recs[s as usize].parent;
+        let chain = std::iter::successors(Some(state), |&s| (s != START).then(|| parent(s)));
+        let mut ids: Vec<StateId> = Vec::with_capacity(chain.clone().count());
+        ids.extend(chain);
+        debug_assert!(!ids.contains(&NONE));
         ids.reverse();
         let mut cells: Vec<CellId> = ids.iter().map(|&s| self.decode(s).0).collect();
         if self.jumping {
             // Fill in the straight runs between jump points.
             let g = self.rules.grid;
-            let mut full = vec![cells[0]];
-            for w in cells.windows(2) {
+            let run = |w: &[CellId]| {
                 let ((c0, r0), (c1, r1)) = (g.col_row(w[0]), g.col_row(w[1]));
+                (
+                    (c0, r0),
+                    (c1, r1),
+                    c0.abs_diff(c1).max(r0.abs_diff(r1)) as usize,
+                )
+            };
+            let mut full =
+                Vec::with_capacity(1 + cells.windows(2).map(|w| run(w).2).sum::<usize>());
+            full.push(cells[0]);
+            for w in cells.windows(2) {
+                let ((c0, r0), (c1, r1), steps) = run(w);
                 let (dx, dy) = (
                     (c1 as i64 - c0 as i64).signum(),
                     (r1 as i64 - r0 as i64).signum(),
                 );
-                let (mut c, mut r) = (c0 as i64, r0 as i64);
-                while (c, r) != (c1 as i64, r1 as i64) {
-                    c += dx;
-                    r += dy;
-                    full.push(g.id(c as u32, r as u32));
-                }
+                full.extend(
+                    (1..=steps as i64)
+                        .map(|k| g.id((c0 as i64 + k * dx) as u32, (r0 as i64 + k * dy) as u32)),
+                );
             }
             cells = full;
         }
@@ -855,7 +863,8 @@ impl Search {
         } else {
             let v = self.rules.speed_nmi_s();
             let mut t = self.rules.t0;
-            let mut out = vec![t];
+            let mut out = Vec::with_capacity(cells.len());
+            out.push(t);
             for w in cells.windows(2) {
                 t += (self.rules.grid.centre(w[1]) - self.rules.grid.centre(w[0])).norm() / v;
                 out.push(t);

@@ -28,6 +28,9 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static A: Counting = Counting;
 
+/// The count is process-wide: the tests take turns.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// Steps a search to its end (without building the route, which is output).
 fn search_to_end(search: &mut Search, rules: &Rules) -> u64 {
     search.reset(rules.clone()).unwrap();
@@ -37,6 +40,7 @@ fn search_to_end(search: &mut Search, rules: &Rules) -> u64 {
 
 #[test]
 fn replanning_allocates_nothing_once_the_buffers_exist() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let case1 = Scenario::from_toml("case1", CASE1_TOML).unwrap();
     let mut tighter = case1.clone();
     tighter.limits.amax_deg = 30.0;
@@ -61,4 +65,44 @@ fn replanning_allocates_nothing_once_the_buffers_exist() {
     // `rules.clone()` copies only reference counts, and the search reuses
     // its arrays, open list and expansion record.
     assert_eq!(allocs, 0, "{allocs} allocations in the second round");
+}
+
+/// A one-shot plan, by jump points and state by state, on a cell map like
+/// the Moving AI ones: after a first round, `run` allocates nothing but
+/// the route it returns.
+#[test]
+fn plans_allocate_only_their_routes_once_the_buffers_exist() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let mut cells = Vec::new();
+    for r in 0..96u32 {
+        for c in 0..96u32 {
+            if (c * 7 + r * 13) % 11 == 0 && (c, r) != (0, 0) && (c, r) != (95, 95) {
+                cells.push(format!("[{c}, {r}]"));
+            }
+        }
+    }
+    let text = format!(
+        "name = \"cells\"\n[grid]\ncols = 96\nrows = 96\ncell_nmi = 1.0\n\
+         [aircraft]\nstart = [0.5, 0.5]\ngoal = [95.5, 95.5]\nspeed_kt = 450.0\n\
+         [limits]\namax_deg = 180.0\n[cost]\nturn_weight = 0.0\ndeviation_weight = 0.0\n\
+         [search]\nneighborhood = 8\n[[restricted]]\nname = \"dots\"\ncells = [{}]\n",
+        cells.join(", ")
+    );
+    let s = Scenario::from_toml("cells", &text).unwrap();
+    let rules = Rules::for_scenario(&s);
+    for jump in [true, false] {
+        let mut search = Search::new(rules.clone(), false).unwrap();
+        search.set_jump_points(jump);
+        assert!(search.can_jump());
+        let first = search.run().expect("a route");
+        search.reset(rules.clone()).unwrap();
+        let before = ALLOCS.load(Ordering::Relaxed);
+        let again = search.run().expect("a route");
+        let allocs = ALLOCS.load(Ordering::Relaxed) - before;
+        assert_eq!(first, again);
+        // The route: the states on it, their cells (and those filled in
+        // between jump points) and the times.
+        let most = if jump { 4 } else { 3 };
+        assert!(allocs <= most, "jump points {jump}: {allocs} allocations");
+    }
 }
