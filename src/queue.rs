@@ -19,10 +19,16 @@
 //! themselves would take every such variant out with a redistribution of
 //! its own.
 //!
-//! The order is exact: bucket 0 is kept sorted by the keys themselves, so
-//! keys that share an image still come out in order. Among equal keys the
-//! last pushed comes out first, which among states of equal F favours the
-//! one found last (usually the deepest).
+//! The order is exact: bucket 0 is kept sorted by the keys themselves
+//! (sorted when a redistribution fills it, and pushes of keys not above its
+//! least go on top), so keys that share an image still come out in order.
+//! A key pushed into bucket 0 above its least needs an insertion in the
+//! middle: while bucket 0 is short it is one (a small move of memory), and
+//! beyond that the key goes to a binary heap beside bucket 0 (O(log n)), a
+//! pop taking the lesser of the two tops; so no push costs more than a
+//! logarithm, even with thousands of keys of one image.
+//! Among equal keys the last pushed mostly comes out first, which among
+//! states of equal F favours the one found last (usually the deepest).
 
 /// The coarse image of a key's bits (see the module's documentation).
 #[inline]
@@ -50,10 +56,45 @@ fn sort_descending<T: Copy>(items: &mut [(u64, T)]) {
     }
 }
 
-/// Digits of an image, and levels of buckets.
+/// Bits of an image (see [`coarse`]), of a digit, and levels of buckets.
+const IMAGE_BITS: u32 = 64 - 40;
 const DIGIT_BITS: u32 = 4;
 const DIGITS: usize = 1 << DIGIT_BITS;
-const LEVELS: usize = 64 / DIGIT_BITS as usize;
+const LEVELS: usize = IMAGE_BITS.div_ceil(DIGIT_BITS) as usize;
+
+/// The longest bucket 0 that a push inserts into; beyond it, pushes above
+/// its least key go to the late heap.
+const SHORT: usize = 32;
+
+/// An item pushed into bucket 0 above its least key: in a binary heap,
+/// least key first and, among equal keys, the last pushed.
+#[derive(Clone, Copy, Debug)]
+struct Late<T> {
+    key: u64,
+    seq: u64,
+    item: T,
+}
+
+impl<T> PartialEq for Late<T> {
+    fn eq(&self, other: &Self) -> bool {
+        (self.key, self.seq) == (other.key, other.seq)
+    }
+}
+
+impl<T> Eq for Late<T> {}
+
+impl<T> PartialOrd for Late<T> {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl<T> Ord for Late<T> {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        // `BinaryHeap` takes out the greatest: the least key, the latest.
+        other.key.cmp(&self.key).then(self.seq.cmp(&other.seq))
+    }
+}
 
 /// A radix heap of `(key, item)`.
 #[derive(Clone, Debug)]
@@ -65,6 +106,10 @@ pub struct RadixHeap<T> {
     levels: u32,
     /// Bit `digit` of `digits[level]` set when that bucket is not empty.
     digits: [u32; LEVELS],
+    /// Keys of bucket 0's image pushed above its least key.
+    late: std::collections::BinaryHeap<Late<T>>,
+    /// Pushes into `late` so far, for its order among equal keys.
+    seq: u64,
     /// The coarse image of the last key taken out.
     last: u64,
     len: usize,
@@ -82,6 +127,8 @@ impl<T: Copy> RadixHeap<T> {
             buckets: (0..1 + LEVELS * DIGITS).map(|_| Vec::new()).collect(),
             levels: 0,
             digits: [0; LEVELS],
+            late: std::collections::BinaryHeap::new(),
+            seq: 0,
             last: 0,
             len: 0,
         }
@@ -114,6 +161,8 @@ impl<T: Copy> RadixHeap<T> {
         }
         self.levels = 0;
         self.digits = [0; LEVELS];
+        self.late.clear();
+        self.seq = 0;
         self.last = 0;
         self.len = 0;
     }
@@ -128,14 +177,14 @@ impl<T: Copy> RadixHeap<T> {
 
     /// Adds an item. A key whose image is below the last one taken out
     /// (which a consistent heuristic only produces by a rounding error of
-    /// an ulp or so) goes to bucket 0, in order.
+    /// an ulp or so) goes with bucket 0's, in order.
     #[inline(always)]
     pub fn push(&mut self, key: f64, item: T) {
         let k = key.max(0.0).to_bits();
         let b = self.bucket(coarse(k).max(self.last));
         if b.0 == 0 {
             match self.buckets[0].last() {
-                Some(&(top, _)) if k > top => self.insert_sorted(k, item),
+                Some(&(top, _)) if k > top => self.push_above(k, item),
                 _ => self.buckets[0].push((k, item)),
             }
         } else {
@@ -144,13 +193,23 @@ impl<T: Copy> RadixHeap<T> {
         self.len += 1;
     }
 
-    /// Puts an item into bucket 0 at its place, below the greater keys and
-    /// above the equal and lesser ones (keys not above the top go on top).
+    /// Puts a key of bucket 0's image that is above bucket 0's least: into
+    /// its place in bucket 0 while that is short (a small move of memory),
+    /// else into the late heap.
     #[inline(never)]
-    fn insert_sorted(&mut self, k: u64, item: T) {
+    fn push_above(&mut self, k: u64, item: T) {
         let b0 = &mut self.buckets[0];
-        let at = b0.partition_point(|&(x, _)| x >= k);
-        b0.insert(at, (k, item));
+        if b0.len() <= SHORT {
+            let at = b0.partition_point(|&(x, _)| x >= k);
+            b0.insert(at, (k, item));
+        } else {
+            self.late.push(Late {
+                key: k,
+                seq: self.seq,
+                item,
+            });
+            self.seq += 1;
+        }
     }
 
     /// Takes out an item with the least key: `(key, item)`.
@@ -159,13 +218,24 @@ impl<T: Copy> RadixHeap<T> {
         if self.len == 0 {
             return None;
         }
-        if self.buckets[0].is_empty() {
+        if self.buckets[0].is_empty() && self.late.is_empty() {
             self.redistribute();
         }
         self.len -= 1;
-        self.buckets[0]
-            .pop()
-            .map(|(k, item)| (f64::from_bits(k), item))
+        // On a tie the late item: most of bucket 0 came from the
+        // redistribution, before it.
+        let late_first = match (self.buckets[0].last(), self.late.peek()) {
+            (Some(&(k, _)), Some(l)) => l.key <= k,
+            (None, _) => true,
+            (Some(_), None) => false,
+        };
+        let (k, item) = if late_first {
+            let l = self.late.pop().expect("not empty");
+            (l.key, l.item)
+        } else {
+            self.buckets[0].pop().expect("not empty")
+        };
+        Some((f64::from_bits(k), item))
     }
 
     /// Empties the first non-empty bucket into lower ones, the least image
@@ -197,11 +267,6 @@ impl<T: Copy> RadixHeap<T> {
         // Keep the emptied bucket's memory for later.
         items.clear();
         self.buckets[i] = items;
-    }
-
-    /// Every item, in no particular order.
-    pub fn iter(&self) -> impl Iterator<Item = &(u64, T)> {
-        self.buckets.iter().flatten()
     }
 }
 
@@ -296,6 +361,22 @@ mod tests {
         h.push(10.0 + 0.5 * step, 5_0);
         let got: Vec<u32> = std::iter::from_fn(|| h.pop().map(|x| x.1)).collect();
         assert_eq!(got, vec![50, 1, 2, 3, 4, 45, 5, 6, 7, 8, 9]);
+    }
+
+    #[test]
+    fn many_keys_of_one_image_pushed_out_of_order_come_out_in_order() {
+        let mut h = RadixHeap::new();
+        h.push(1000.0, u32::MAX);
+        assert_eq!(h.pop(), Some((1000.0, u32::MAX)));
+        // 500 keys within 1e-3 of each other (one image), in a scrambled
+        // order: past the first few, bucket 0 is long and the late heap
+        // takes those above its least.
+        let keys: Vec<u32> = (0..500u32).map(|i| i * 277 % 500).collect();
+        for &i in &keys {
+            h.push(1000.0 + i as f64 * 2e-6, i);
+        }
+        let got: Vec<u32> = std::iter::from_fn(|| h.pop().map(|x| x.1)).collect();
+        assert_eq!(got, (0..500).collect::<Vec<_>>());
     }
 
     #[test]

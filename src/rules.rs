@@ -96,6 +96,8 @@ pub struct StaticObstacles {
     /// The free cells as bits, for jump point search, made when first
     /// asked for.
     jump_bits: std::sync::OnceLock<crate::jump::JumpBits>,
+    /// The grid they were compiled for.
+    grid: Grid,
 }
 
 impl StaticObstacles {
@@ -151,14 +153,15 @@ impl StaticObstacles {
             restricted_cells,
             masks,
             jump_bits: std::sync::OnceLock::new(),
+            grid: *grid,
         }
     }
 
-    /// The free cells as bits ([`crate::jump::JumpBits`]) of `grid`, the
-    /// grid these obstacles were compiled for.
-    pub fn jump_bits(&self, grid: &Grid) -> &crate::jump::JumpBits {
+    /// The free cells as bits ([`crate::jump::JumpBits`]) of the grid
+    /// these obstacles were compiled for.
+    pub fn jump_bits(&self) -> &crate::jump::JumpBits {
         self.jump_bits
-            .get_or_init(|| crate::jump::JumpBits::new(grid, self))
+            .get_or_init(|| crate::jump::JumpBits::new(&self.grid, self))
     }
 
     /// Whether a cell is an obstacle cell of the restricted layer.
@@ -313,8 +316,7 @@ pub struct MoveStep {
 }
 
 /// The moves laid on one grid: for each direction, the change of cell id
-/// and the cell ids its footprint adds to the origin's, so that the hot loop
-/// does no division and no bounds check per footprint cell.
+/// and the length, so that the hot loop does no division.
 #[derive(Debug)]
 pub struct MoveTable {
     /// Indexed by direction; the first `len` are the neighbourhood's.
@@ -323,8 +325,6 @@ pub struct MoveTable {
     /// The longest step along either axis: a cell at least this far from
     /// every edge has all its moves inside the grid.
     pub reach: u32,
-    foot: Vec<isize>,
-    foot_start: Vec<usize>,
 }
 
 impl MoveTable {
@@ -335,8 +335,6 @@ impl MoveTable {
             steps: [MoveStep::default(); MAX_MOVES],
             len: moves.len(),
             reach: 0,
-            foot: Vec::new(),
-            foot_start: vec![0],
         };
         for (step, m) in t.steps.iter_mut().zip(&moves.moves) {
             *step = MoveStep {
@@ -346,12 +344,6 @@ impl MoveTable {
                 length_nmi: m.len * grid.cell_nmi,
             };
             t.reach = t.reach.max(m.dx.unsigned_abs()).max(m.dy.unsigned_abs());
-            t.foot.extend(
-                m.footprint
-                    .iter()
-                    .map(|&(fx, fy)| fy as isize * cols + fx as isize),
-            );
-            t.foot_start.push(t.foot.len());
         }
         t
     }
@@ -379,15 +371,6 @@ impl MoveTable {
                 nc >= 0 && nr >= 0 && nc < cols as i64 && nr < rows as i64
             })
             .fold(0, |m, d| m | 1 << d)
-    }
-
-    /// The ids of the cells the move `dir` from `cell` touches, when its
-    /// target is inside the grid.
-    #[inline]
-    pub fn footprint(&self, cell: CellId, dir: usize) -> impl Iterator<Item = usize> + '_ {
-        self.foot[self.foot_start[dir]..self.foot_start[dir + 1]]
-            .iter()
-            .map(move |&d| (cell as isize + d) as usize)
     }
 }
 

@@ -67,7 +67,8 @@ const _: () = assert!(std::mem::size_of::<Rec>() == 16);
 pub enum Outcome {
     /// A state reached for the first time in this query, now open.
     Opened(StateId),
-    /// An open state given a cheaper label.
+    /// An open state given a better label: cheaper, or as cheap and
+    /// earlier.
     Improved(StateId),
     /// A state whose label is as cheap or cheaper already.
     NotBetter(StateId),
@@ -366,7 +367,6 @@ impl Search {
         Ok(s)
     }
 
-    /// Starts a new query, keeping the buffers when they are big enough.
     /// The number of states a query needs (cells x headings x slots), or
     /// why it cannot be searched; [`Search::reset`] checks this first.
     pub fn states_needed(rules: &Rules) -> Result<(usize, usize, usize), SetupError> {
@@ -386,6 +386,7 @@ impl Search {
         Ok((states, headings, slots))
     }
 
+    /// Starts a new query, keeping the buffers when they are big enough.
     pub fn reset(&mut self, rules: Rules) -> Result<(), SetupError> {
         let (states, headings, slots) = Search::states_needed(&rules)?;
         let timed = rules.time.is_some();
@@ -580,9 +581,10 @@ impl Search {
             (c as i64, r as i64),
             t,
         );
-        // Where headings are dropped, the start has no heading either and
-        // every move is free to take; the initial heading still limits the
-        // first move, which the rules check with `incoming = None`.
+        // The start has no incoming move: where headings are kept, the
+        // initial heading (if any) limits its first move, which the rules
+        // judge with `incoming = None`; where they are dropped, every state
+        // is judged so and no turn matters.
         let incoming = if state == START { None } else { heading };
         let within_amax = amax[incoming.unwrap_or(amax.len() - 1)];
         let timed = rules.time;
@@ -787,7 +789,7 @@ impl Search {
         let (gc, gr) = grid.col_row(rules.goal);
         let jg = crate::jump::JumpGrid {
             grid,
-            bits: rules.static_obstacles().jump_bits(&grid),
+            bits: rules.static_obstacles().jump_bits(),
             goal: (gc as i64, gr as i64),
         };
         jg.directions(c, r, from, jump_dirs);

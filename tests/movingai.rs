@@ -96,7 +96,8 @@ fn brc202d_every_query_is_optimal() {
 }
 
 /// The plain search, state by state, where plans would jump: samples of
-/// the three 512 x 512 class maps, the longest of maze512 among them.
+/// the three maps of the 512 x 512 class (brc202d is 530 x 481), the
+/// longest queries of maze512 among them.
 #[test]
 fn plain_search_samples_are_optimal() {
     check_with("random512-25-0", false, false, |i, _| i % 10 == 0);
