@@ -811,10 +811,12 @@ pub fn run_scen(scen: &Path, map: Option<&Path>, opts: RunOptions) -> Result<Sce
 /// Arguments of a `movingai` command: run a benchmark scenario file.
 #[derive(clap::Args, Debug, Clone, PartialEq, Eq)]
 pub struct MovingAiArgs {
-    /// The scenario file (`.map.scen`).
-    pub scen: PathBuf,
-    /// The map file; by default the scenario path without `.scen`, or the
-    /// map the scenario names, beside it.
+    /// `MAP.map MAP.map.scen`, or the scenario file alone (its map is the
+    /// path without `.scen`, or the map it names, beside it), or the map
+    /// alone (its scenario is `MAP.map.scen` beside it).
+    #[arg(required = true, num_args = 1..=2, value_name = "FILES")]
+    pub files: Vec<PathBuf>,
+    /// The map file, when only the scenario file is given.
     #[arg(long)]
     pub map: Option<PathBuf>,
     /// Use Dijkstra's algorithm (H = 0) instead of A*.
@@ -832,15 +834,44 @@ pub struct MovingAiArgs {
     pub verbose: bool,
 }
 
+impl MovingAiArgs {
+    /// The scenario file and the map file, if one is named.
+    pub fn paths(&self) -> Result<(PathBuf, Option<PathBuf>), String> {
+        let is_scen = |p: &Path| p.extension().is_some_and(|e| e == "scen");
+        match (self.files.as_slice(), &self.map) {
+            ([map, scen], None) => Ok((scen.clone(), Some(map.clone()))),
+            ([_, _], Some(_)) => Err("a map twice: give `MAP SCEN` or `SCEN --map MAP`".into()),
+            ([scen], map) if is_scen(scen) => Ok((scen.clone(), map.clone())),
+            ([map], None) => {
+                let mut scen = map.clone().into_os_string();
+                scen.push(".scen");
+                Ok((PathBuf::from(scen), Some(map.clone())))
+            }
+            ([file], Some(_)) => Err(format!(
+                "expected a scenario file (.scen) with --map, found {}",
+                file.display()
+            )),
+            _ => Err("expected MAP.map MAP.map.scen, or one of them".into()),
+        }
+    }
+}
+
 /// Runs a `movingai` command: prints the summary and any mismatch. Exit
 /// codes: 0 every result matches, 1 some do not, 2 bad input.
 pub fn run_cli(args: &MovingAiArgs) -> ExitCode {
+    let (scen, map) = match args.paths() {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("skyroute movingai: {e}");
+            return ExitCode::from(2);
+        }
+    };
     let opts = RunOptions {
         dijkstra: args.dijkstra,
         every: args.every as usize,
         jump_points: !args.no_jump_points,
     };
-    let run = match run_scen(&args.scen, args.map.as_deref(), opts) {
+    let run = match run_scen(&scen, map.as_deref(), opts) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("skyroute: {e}");

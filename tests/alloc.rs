@@ -6,30 +6,40 @@ use skyroute::rules::Rules;
 use skyroute::scenario::{CASE1_TOML, Scenario};
 use skyroute::search::{Search, Step};
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    /// Allocations made by this thread: the test harness allocates in
+    /// threads of its own (starting the other tests, printing) meanwhile.
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    ALLOCS.with(|a| a.set(a.get() + 1));
+}
+
+fn allocs() -> usize {
+    ALLOCS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.alloc(l) }
     }
     unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
         unsafe { System.dealloc(p, l) }
     }
     unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        count();
         unsafe { System.realloc(p, l, n) }
     }
 }
 
 #[global_allocator]
 static A: Counting = Counting;
-
-/// The count is process-wide: the tests take turns.
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
 /// Steps a search to its end (without building the route, which is output).
 fn search_to_end(search: &mut Search, rules: &Rules) -> u64 {
@@ -40,7 +50,6 @@ fn search_to_end(search: &mut Search, rules: &Rules) -> u64 {
 
 #[test]
 fn replanning_allocates_nothing_once_the_buffers_exist() {
-    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let case1 = Scenario::from_toml("case1", CASE1_TOML).unwrap();
     let mut tighter = case1.clone();
     tighter.limits.amax_deg = 30.0;
@@ -53,18 +62,18 @@ fn replanning_allocates_nothing_once_the_buffers_exist() {
         first.push(search_to_end(&mut search, r));
     }
     // The second round, watched query by query.
-    let mut allocs = 0;
+    let mut made = 0;
     for r in &queries {
-        let before = ALLOCS.load(Ordering::Relaxed);
+        let before = allocs();
         let expanded = search_to_end(&mut search, r);
-        allocs += ALLOCS.load(Ordering::Relaxed) - before;
+        made += allocs() - before;
         again.push(expanded);
     }
     assert_eq!(first, again, "the same queries expand the same states");
     assert!(again.iter().all(|&e| e > 100));
     // `rules.clone()` copies only reference counts, and the search reuses
     // its arrays, open list and expansion record.
-    assert_eq!(allocs, 0, "{allocs} allocations in the second round");
+    assert_eq!(made, 0, "{made} allocations in the second round");
 }
 
 /// A one-shot plan, by jump points and state by state, on a cell map like
@@ -72,7 +81,6 @@ fn replanning_allocates_nothing_once_the_buffers_exist() {
 /// the route it returns.
 #[test]
 fn plans_allocate_only_their_routes_once_the_buffers_exist() {
-    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let mut cells = Vec::new();
     for r in 0..96u32 {
         for c in 0..96u32 {
@@ -96,13 +104,13 @@ fn plans_allocate_only_their_routes_once_the_buffers_exist() {
         assert!(search.can_jump());
         let first = search.run().expect("a route");
         search.reset(rules.clone()).unwrap();
-        let before = ALLOCS.load(Ordering::Relaxed);
+        let before = allocs();
         let again = search.run().expect("a route");
-        let allocs = ALLOCS.load(Ordering::Relaxed) - before;
+        let made = allocs() - before;
         assert_eq!(first, again);
         // The route: the states on it, their cells (and those filled in
         // between jump points) and the times.
         let most = if jump { 4 } else { 3 };
-        assert!(allocs <= most, "jump points {jump}: {allocs} allocations");
+        assert!(made <= most, "jump points {jump}: {made} allocations");
     }
 }

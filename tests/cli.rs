@@ -217,3 +217,44 @@ fn random_is_reproducible_and_plannable() {
     let p = skyroute::plan::plan(&skyroute::rules::Rules::for_scenario(&s), false).unwrap();
     assert!(p.found());
 }
+
+#[test]
+fn movingai_takes_map_and_scenario_as_the_issue_writes_them() {
+    let (map, scen) = (
+        "../shared/movingai/arena.map",
+        "../shared/movingai/arena.map.scen",
+    );
+    for args in [
+        vec!["movingai", map, scen],
+        vec!["movingai", scen],
+        vec!["movingai", map],
+        vec!["movingai", scen, "--map", map],
+    ] {
+        let out = skyroute(&args);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stdout}");
+        assert!(
+            stdout.contains("arena.map.scen (A* by jump points): 160 queries, 0 mismatches"),
+            "{args:?}: {stdout}"
+        );
+    }
+    let out = skyroute(&["movingai", map, scen, "--no-jump-points", "--dijkstra"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("(Dijkstra): 160 queries, 0 mismatches"));
+}
+
+#[test]
+fn movingai_refuses_two_maps_and_names_a_missing_file() {
+    let out = skyroute(&[
+        "movingai",
+        "../shared/movingai/arena.map",
+        "../shared/movingai/arena.map.scen",
+        "--map",
+        "../shared/movingai/arena.map",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("a map twice"));
+    let out = skyroute(&["movingai", "no/such.map", "no/such.map.scen"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such.map"));
+}
