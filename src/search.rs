@@ -413,7 +413,9 @@ impl Search {
         let d = self.rules.moves.len();
         self.amax
             .extend((0..=d).map(|h| self.rules.amax_mask((h < d).then_some(h))));
-        self.plain = self.rules.is_plain() && headings == 1 && slots == 1;
+        // Plain rules keep neither headings nor time slots.
+        self.plain = self.rules.is_plain();
+        debug_assert!(!self.plain || (headings == 1 && slots == 1));
         self.col_row = ColRow::new(self.rules.grid.cols);
         self.labels.to_goal = (!self.dijkstra).then(|| self.rules.goal_distance());
         self.jumping = false;
@@ -559,10 +561,21 @@ impl Search {
         Step::Exhausted
     }
 
+    /// Counts an expansion, records it when stepping, and gives the cell's
+    /// column and row.
+    #[inline(always)]
+    fn begin_expansion(&mut self, state: StateId, cell: CellId, g: f64, t: f64) -> (u32, u32) {
+        let (c, r) = self.col_row.of(cell);
+        let last = self.record.then_some(&mut self.last);
+        self.labels
+            .begin(last, state, cell, g, (c as i64, r as i64), t);
+        (c, r)
+    }
+
     fn expand(&mut self, state: StateId, cell: CellId, heading: Option<usize>, g: f64, t: f64) {
+        let (c, r) = self.begin_expansion(state, cell, g, t);
         let Search {
             rules,
-            col_row,
             headings,
             slots,
             labels,
@@ -572,15 +585,6 @@ impl Search {
             ..
         } = self;
         let (headings, slots, record) = (*headings, *slots, *record);
-        let (c, r) = col_row.of(cell);
-        labels.begin(
-            record.then_some(&mut *last),
-            state,
-            cell,
-            g,
-            (c as i64, r as i64),
-            t,
-        );
         // The start has no incoming move: where headings are kept, the
         // initial heading (if any) limits its first move, which the rules
         // judge with `incoming = None`; where they are dropped, every state
@@ -656,24 +660,15 @@ impl Search {
     /// its length, so one load of the cell's obstacle masks judges all its
     /// moves.
     fn expand_plain(&mut self, state: StateId, cell: CellId, g: f64) {
+        let (c, r) = self.begin_expansion(state, cell, g, f64::NAN);
         let Search {
             rules,
-            col_row,
             labels,
             last,
             record,
             ..
         } = self;
         let grid = rules.grid;
-        let (c, r) = col_row.of(cell);
-        labels.begin(
-            record.then_some(&mut *last),
-            state,
-            cell,
-            g,
-            (c as i64, r as i64),
-            f64::NAN,
-        );
         let table = &*rules.table;
         let inside = table.inside_mask(c, r, grid.cols, grid.rows);
         let masks = rules.static_obstacles().masks(cell);
@@ -721,8 +716,8 @@ impl Search {
     /// Runs the search to the end: the route, if there is one. It is
     /// [`Search::step`] in a loop, without recording each move's outcome.
     ///
-    /// Where it is exact (8 directions, no headings, nothing moving, no Dmax
-    /// or deviation cost, obstacles all cells) it searches by jump points
+    /// Where it is exact (8 directions, plain rules ([`Rules::is_plain`]),
+    /// obstacles all cells) it searches by jump points
     /// ([`crate::jump`]): the same least cost with far fewer expansions.
     /// Should that find no route, the plain search runs too, so that the
     /// counts of rejected moves say why.
@@ -755,31 +750,23 @@ impl Search {
     /// Whether jump point search gives this query's optimum.
     pub fn can_jump(&self) -> bool {
         let r = &self.rules;
-        r.moves.neighborhood == crate::moves::Neighborhood::N8
-            && self.headings == 1
-            && self.slots == 1
-            && r.time.is_none()
-            && r.limits.dmax_nmi.is_none()
-            && r.cost.deviation_weight == 0.0
+        self.plain
+            && r.moves.neighborhood == crate::moves::Neighborhood::N8
             && r.static_obstacles().cells_only()
     }
 
     /// Expands a state by jump points: its successors are the jump points
     /// in the pruned directions, each a straight run of moves away.
     fn expand_jump(&mut self, state: StateId, cell: CellId, g: f64) {
+        let (c, r) = self.begin_expansion(state, cell, g, f64::NAN);
+        let (c, r) = (c as i64, r as i64);
         let Search {
             rules,
-            col_row,
             labels,
-            last,
-            record,
             jump_dirs,
             ..
         } = self;
         let grid = rules.grid;
-        let (c, r) = col_row.of(cell);
-        let (c, r) = (c as i64, r as i64);
-        labels.begin(record.then_some(last), state, cell, g, (c, r), f64::NAN);
         let from = (state != START).then(|| {
             let p = labels.recs[state as usize].parent;
             let pc = if p == START { rules.start } else { p };
