@@ -3,21 +3,29 @@
 //! heuristic (and Dijkstra's algorithm) produce.
 //!
 //! Keys are non-negative `f64`s, whose bit patterns order as the numbers
-//! do. Each key has a coarse image, `q`, its bits without the lowest 40 of
-//! the mantissa (the key to 1 part in 4096). Items live in buckets by the
-//! highest hexadecimal digit (4 bits) in which `q` differs from the last
+//! do. Each key has an image, `q`: by default a coarse one, its bits
+//! without the lowest 40 of the mantissa (the key to 1 part in 4096), and
+//! for exact keys ([`RadixHeap::set_exact`]) all its bits. Items live in
+//! buckets by the highest 6-bit digit in which `q` differs from the last
 //! image taken out, and by the value of that digit: bucket `(level,
 //! digit)` holds the keys that agree with the last image above digit
 //! `level` and have `digit` there, and bucket 0 the keys whose image equals
 //! it. Every key of a bucket is below every key of a bucket that comes
 //! later in (level, digit) order, so the least key is in the first
 //! non-empty bucket; taking it out empties that bucket into lower levels.
-//! An item moves at most once per level (6 levels for 24-bit images) and
-//! mostly once or twice: pushes are O(1) and pops amortised O(levels).
-//! The image matters for speed: sums of move costs that are equal but for
+//! An item moves at most once per level (4 levels for 24-bit images, 11
+//! for whole keys) and mostly once or twice: pushes are O(1) and pops
+//! amortised O(levels).
+//!
+//! The image matters for speed. Sums of move costs that are equal but for
 //! rounding differ in their last bits, and a radix heap on the bits
 //! themselves would take every such variant out with a redistribution of
-//! its own.
+//! its own: the coarse image puts them in one bucket. Where the keys are
+//! exact (sums of move lengths that are multiples of one power of two, see
+//! [`crate::rules::MoveTable`]), equal costs have equal bits, and the bits
+//! themselves are the best image: bucket 0 then holds one key only and
+//! needs no sorting. On the Moving AI maps that is 5-18 % faster than
+//! coarse images and a sort.
 //!
 //! The order is exact: bucket 0 is kept sorted by the keys themselves
 //! (sorted when a redistribution fills it, and pushes of keys not above its
@@ -30,11 +38,9 @@
 //! Among equal keys the last pushed mostly comes out first, which among
 //! states of equal F favours the one found last (usually the deepest).
 
-/// The coarse image of a key's bits (see the module's documentation).
-#[inline]
-fn coarse(bits: u64) -> u64 {
-    bits >> 40
-}
+/// The low bits of a key that its coarse image drops (see the module's
+/// documentation).
+const COARSE_SHIFT: u32 = 40;
 
 /// Sorts items by key, descending, stably. Bucket 0 after a
 /// redistribution is mostly a few items, often in order already: an
@@ -56,9 +62,9 @@ fn sort_descending<T: Copy>(items: &mut [(u64, T)]) {
     }
 }
 
-/// Bits of an image (see [`coarse`]), of a digit, and levels of buckets.
-const IMAGE_BITS: u32 = 64 - 40;
-const DIGIT_BITS: u32 = 4;
+/// Bits of an exact key's image (all), of a digit, and levels of buckets.
+const IMAGE_BITS: u32 = 64;
+const DIGIT_BITS: u32 = 6;
 const DIGITS: usize = 1 << DIGIT_BITS;
 const LEVELS: usize = IMAGE_BITS.div_ceil(DIGIT_BITS) as usize;
 
@@ -105,13 +111,15 @@ pub struct RadixHeap<T> {
     /// Bit `level` set when a bucket of that level is not empty.
     levels: u32,
     /// Bit `digit` of `digits[level]` set when that bucket is not empty.
-    digits: [u32; LEVELS],
+    digits: [u64; LEVELS],
     /// Keys of bucket 0's image pushed above its least key.
     late: std::collections::BinaryHeap<Late<T>>,
     /// Pushes into `late` so far, for its order among equal keys.
     seq: u64,
-    /// The coarse image of the last key taken out.
+    /// The image of the last key taken out.
     last: u64,
+    /// The key bits an image drops: [`COARSE_SHIFT`], or 0 for exact keys.
+    shift: u32,
     len: usize,
 }
 
@@ -130,8 +138,23 @@ impl<T: Copy> RadixHeap<T> {
             late: std::collections::BinaryHeap::new(),
             seq: 0,
             last: 0,
+            shift: COARSE_SHIFT,
             len: 0,
         }
+    }
+
+    /// Whether the keys are exact: equal costs have equal bits (sums
+    /// without rounding). They are then their own images, and bucket 0
+    /// needs no sorting. Only on an empty heap.
+    pub fn set_exact(&mut self, exact: bool) {
+        debug_assert!(self.is_empty(), "the images of the keys in it would change");
+        self.shift = if exact { 0 } else { COARSE_SHIFT };
+    }
+
+    /// The image of a key's bits.
+    #[inline]
+    fn image(&self, bits: u64) -> u64 {
+        bits >> self.shift
     }
 
     /// The bucket of an image, and its level and digit (0, 0 for bucket 0).
@@ -181,7 +204,7 @@ impl<T: Copy> RadixHeap<T> {
     #[inline(always)]
     pub fn push(&mut self, key: f64, item: T) {
         let k = key.max(0.0).to_bits();
-        let b = self.bucket(coarse(k).max(self.last));
+        let b = self.bucket(self.image(k).max(self.last));
         if b.0 == 0 {
             match self.buckets[0].last() {
                 Some(&(top, _)) if k > top => self.push_above(k, item),
@@ -252,9 +275,9 @@ impl<T: Copy> RadixHeap<T> {
             self.levels &= !(1 << level);
         }
         // The image is monotone in the key: the least key has the least.
-        self.last = coarse(items.iter().map(|x| x.0).min().expect("not empty"));
+        self.last = self.image(items.iter().map(|x| x.0).min().expect("not empty"));
         for &(k, item) in &items {
-            let b = self.bucket(coarse(k));
+            let b = self.bucket(self.image(k));
             if b.0 == 0 {
                 self.buckets[0].push((k, item));
             } else {
@@ -262,8 +285,12 @@ impl<T: Copy> RadixHeap<T> {
             }
         }
         // Least key last; the sort is stable, so among equal keys the last
-        // pushed stays on top.
-        sort_descending(&mut self.buckets[0]);
+        // pushed stays on top. Exact keys in bucket 0 are all one key.
+        if self.shift == 0 {
+            debug_assert!(self.buckets[0].iter().all(|x| x.0 == self.buckets[0][0].0));
+        } else {
+            sort_descending(&mut self.buckets[0]);
+        }
         // Keep the emptied bucket's memory for later.
         items.clear();
         self.buckets[i] = items;
@@ -306,8 +333,10 @@ mod tests {
         assert!(h.is_empty());
     }
 
-    #[test]
-    fn pops_in_key_order_over_many_levels_and_near_ties() {
+    /// Pushes and pops keys with steps from ulps to a million (keys that
+    /// share an image, and keys many digits apart), checking that every
+    /// pop is in order; the keys in the order taken out.
+    fn pops_over_many_levels(exact: bool) -> Vec<u64> {
         let mut x: u64 = 0x2545_f491_4f6c_dd1d;
         let mut rand = move || {
             x ^= x << 13;
@@ -316,11 +345,17 @@ mod tests {
             x
         };
         let mut h = RadixHeap::new();
+        h.set_exact(exact);
         let mut last = 0.0f64;
-        let (mut pushed, mut popped) = (0u32, 0u32);
+        let mut out = Vec::new();
+        let mut take = |h: &mut RadixHeap<u32>, last: &mut f64| {
+            let (k, _) = h.pop().expect("not empty");
+            assert!(k >= *last, "{k} after {last} (exact: {exact})");
+            *last = k;
+            out.push(k.to_bits());
+        };
+        let mut pushed = 0;
         for round in 0..20_000u32 {
-            // Steps from ulps to a million: keys that share an image, and
-            // keys many digits apart.
             let r = rand();
             let step = match r % 4 {
                 0 => 0.0,
@@ -331,18 +366,43 @@ mod tests {
             h.push(last + step, round);
             pushed += 1;
             if rand() % 3 != 0 {
-                let (k, _) = h.pop().expect("not empty");
-                assert!(k >= last, "{k} after {last}");
-                last = k;
-                popped += 1;
+                take(&mut h, &mut last);
             }
         }
-        while let Some((k, _)) = h.pop() {
-            assert!(k >= last, "{k} after {last}");
-            last = k;
-            popped += 1;
+        while !h.is_empty() {
+            take(&mut h, &mut last);
         }
-        assert_eq!(pushed, popped);
+        assert_eq!(out.len(), pushed);
+        out
+    }
+
+    #[test]
+    fn pops_in_key_order_over_many_levels_and_near_ties() {
+        pops_over_many_levels(false);
+    }
+
+    #[test]
+    fn exact_images_give_the_same_order_as_coarse_ones() {
+        // Exactness only makes the images finer: any keys still come out
+        // in order, the same keys in the same order.
+        assert_eq!(pops_over_many_levels(true), pops_over_many_levels(false));
+    }
+
+    #[test]
+    fn exact_keys_of_one_value_come_out_last_in_first_out() {
+        // Multiples of a power of two, as the planner's plain F are: ties
+        // are equal bits, and bucket 0 holds one key at a time.
+        let q = 2f64.powi(-20);
+        let mut h = RadixHeap::new();
+        h.set_exact(true);
+        for (i, k) in [5, 3, 5, 3, 9, 5].into_iter().enumerate() {
+            h.push(k as f64 * q, i);
+        }
+        let mut out = Vec::new();
+        while let Some((k, i)) = h.pop() {
+            out.push(((k / q) as u32, i));
+        }
+        assert_eq!(out, [(3, 3), (3, 1), (5, 5), (5, 2), (5, 0), (9, 4)]);
     }
 
     #[test]

@@ -312,11 +312,23 @@ pub struct MoveStep {
     pub dy: i32,
     /// The change of cell id.
     pub id_delta: isize,
+    /// The length, rounded up to a multiple of the table's quantum.
     pub length_nmi: f64,
 }
 
 /// The moves laid on one grid: for each direction, the change of cell id
 /// and the length, so that the hot loop does no division.
+///
+/// Lengths are rounded up to a multiple of a power of two, the quantum,
+/// chosen per grid so that no sum of lengths a search forms (at most one
+/// move per state and the distance to go) reaches 2^52 quanta: those sums
+/// are then exact, in any order. Routes of equal length cost exactly the
+/// same (a tie, not a rounding difference), A* on plain rules works with
+/// exact F ([`crate::queue::RadixHeap::set_exact`]), and the octile H is
+/// exact too ([`GoalDistance`]). The quantum is at most 2^-25 of a cell's
+/// width on the largest grid (4096 x 4096, 32 directions; 2^-33 on a
+/// 512 x 512 map), and rounding up keeps every H that is a straight-line
+/// distance admissible.
 #[derive(Debug)]
 pub struct MoveTable {
     /// Indexed by direction; the first `len` are the neighbourhood's.
@@ -325,27 +337,45 @@ pub struct MoveTable {
     /// The longest step along either axis: a cell at least this far from
     /// every edge has all its moves inside the grid.
     pub reach: u32,
+    /// The power of two that lengths are multiples of, nmi (see above).
+    quantum_nmi: f64,
+    cell_nmi: f64,
 }
 
 impl MoveTable {
     fn new(grid: &Grid, moves: &Moves) -> MoveTable {
         assert!(moves.len() <= MAX_MOVES, "a move mask has 32 bits");
         let cols = grid.cols as isize;
+        let longest = moves.moves.iter().map(|m| m.len).fold(1.0, f64::max);
         let mut t = MoveTable {
             steps: [MoveStep::default(); MAX_MOVES],
             len: moves.len(),
             reach: 0,
+            quantum_nmi: length_quantum(grid, longest),
+            cell_nmi: grid.cell_nmi,
         };
-        for (step, m) in t.steps.iter_mut().zip(&moves.moves) {
-            *step = MoveStep {
+        for i in 0..moves.len() {
+            let m = &moves.moves[i];
+            t.steps[i] = MoveStep {
                 dx: m.dx,
                 dy: m.dy,
                 id_delta: m.dy as isize * cols + m.dx as isize,
-                length_nmi: m.len * grid.cell_nmi,
+                length_nmi: t.length_nmi(m.len),
             };
             t.reach = t.reach.max(m.dx.unsigned_abs()).max(m.dy.unsigned_abs());
         }
         t
+    }
+
+    /// The length of a move of `cells` cell widths, as the table has it
+    /// (rounded up to a multiple of the quantum).
+    pub fn length_nmi(&self, cells: f64) -> f64 {
+        let q = self.quantum_nmi;
+        let exact = cells * self.cell_nmi;
+        if q == 0.0 {
+            return exact;
+        }
+        (exact / q).ceil() * q
     }
 
     /// The move `dir` (below [`MAX_MOVES`]; the index wraps, so that the
@@ -515,7 +545,10 @@ impl Rules {
         GoalDistance {
             goal: (gc as i64, gr as i64),
             cell_nmi: self.grid.cell_nmi,
-            octile: self.moves.neighborhood == Neighborhood::N8,
+            octile: (self.moves.neighborhood == Neighborhood::N8).then(|| {
+                let t = &self.table;
+                (t.length_nmi(1.0), t.length_nmi(std::f64::consts::SQRT_2))
+            }),
         }
     }
 
@@ -705,15 +738,13 @@ impl Rules {
         let mut t = Terms::default();
         let mut incoming = None;
         for w in cells.windows(2) {
-            let a = self.grid.centre(w[0]);
-            let b = self.grid.centre(w[1]);
             let (ca, ra) = self.grid.col_row(w[0]);
             let (cb, rb) = self.grid.col_row(w[1]);
             let dir = self
                 .moves
                 .index_of(cb as i32 - ca as i32, rb as i32 - ra as i32)
                 .expect("consecutive route cells are one move apart");
-            let len = (b - a).norm();
+            let len = self.table.step(dir).length_nmi;
             let turn = self.turn(incoming, dir);
             t.distance_nmi += len;
             t.turn_deg += turn;
@@ -727,12 +758,26 @@ impl Rules {
     }
 }
 
+/// The quantum of a grid's move lengths (see [`MoveTable`]): the least
+/// power of two `q` with `bound < 2^52 q`, where `bound` exceeds every sum
+/// a search forms (a path through every cell once plus the distance to go,
+/// with moves of `longest` cell widths). 0 (no rounding) should that be
+/// below the smallest normal number.
+fn length_quantum(grid: &Grid, longest: f64) -> f64 {
+    let moves = grid.cell_count() as f64 + grid.cols as f64 + grid.rows as f64;
+    let bound = moves * longest * grid.cell_nmi;
+    let q = 2f64.powi(bound.log2().floor() as i32 + 1 - 52);
+    if q.is_normal() { q } else { 0.0 }
+}
+
 /// [`Rules::heuristic`], H(n), for cells given by column and row.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GoalDistance {
     goal: (i64, i64),
     cell_nmi: f64,
-    octile: bool,
+    /// For the octile distance: the lengths of a straight and a diagonal
+    /// move as the move table has them, so that H is exact like G.
+    octile: Option<(f64, f64)>,
 }
 
 impl GoalDistance {
@@ -741,13 +786,11 @@ impl GoalDistance {
     pub fn at(&self, c: i64, r: i64) -> f64 {
         let dx = (c - self.goal.0).abs() as f64;
         let dy = (r - self.goal.1).abs() as f64;
-        let cells = if self.octile {
+        if let Some((straight, diagonal)) = self.octile {
             let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
-            (hi - lo) + std::f64::consts::SQRT_2 * lo
-        } else {
-            (dx * dx + dy * dy).sqrt()
-        };
-        cells * self.cell_nmi
+            return (hi - lo) * straight + lo * diagonal;
+        }
+        (dx * dx + dy * dy).sqrt() * self.cell_nmi
     }
 }
 
@@ -789,6 +832,84 @@ mod tests {
             Some(Rule::Separation)
         } else {
             None
+        }
+    }
+
+    /// Rules for case 1 with another grid and neighbourhood.
+    fn rules_on(cols: u32, rows: u32, cell_nmi: f64, n: Neighborhood) -> Rules {
+        let mut s = Scenario::from_toml("case1.toml", crate::scenario::CASE1_TOML).unwrap();
+        s.grid = Grid {
+            cols,
+            rows,
+            cell_nmi,
+        };
+        s.search.neighborhood = n;
+        Rules::for_scenario(&s)
+    }
+
+    #[test]
+    fn move_lengths_are_multiples_of_the_quantum_and_sum_exactly() {
+        for (cols, cell_nmi, n) in [
+            (30, 2.0, Neighborhood::N8),
+            (512, 1.0, Neighborhood::N8),
+            (300, 0.3, Neighborhood::N16),
+            (4096, 1.0, Neighborhood::N32),
+        ] {
+            let rules = rules_on(cols, cols, cell_nmi, n);
+            let t = &rules.table;
+            let q = t.quantum_nmi;
+            assert!(
+                q > 0.0 && q == 2f64.powi(q.log2() as i32),
+                "{q} is a power of two"
+            );
+            assert!(q < 2f64.powi(-25), "{q} nmi: below a millimetre");
+            let lengths: Vec<f64> = (0..t.len).map(|d| t.step(d).length_nmi).collect();
+            for (d, &len) in lengths.iter().enumerate() {
+                let exact = rules.moves.moves[d].len * cell_nmi;
+                assert_eq!(
+                    (len / q).fract(),
+                    0.0,
+                    "dir {d}: {len} is a multiple of {q}"
+                );
+                assert!(
+                    len >= exact && len - exact < q,
+                    "dir {d}: {len} rounds {exact} up"
+                );
+            }
+            // A long walk, summed in two orders: the same bits (with the
+            // lengths as they were, the orders differ in the last bits).
+            let walk: Vec<f64> = (0..20_000)
+                .map(|i| lengths[(i * 7 + i / 3) % t.len])
+                .collect();
+            let forward: f64 = walk.iter().sum();
+            let backward: f64 = walk.iter().rev().sum();
+            assert_eq!(forward.to_bits(), backward.to_bits(), "{cols} cells, {n:?}");
+        }
+    }
+
+    #[test]
+    fn the_octile_distance_is_the_exact_cost_of_a_free_path() {
+        let mut rules = rules_on(512, 512, 1.0, Neighborhood::N8);
+        rules.goal = rules.grid.id(500, 3);
+        let h = rules.goal_distance();
+        let (straight, diagonal) = (
+            rules.table.step(2).length_nmi,
+            rules.table.step(1).length_nmi,
+        );
+        assert_eq!((rules.moves.moves[2].dx, rules.moves.moves[2].dy), (1, 0));
+        assert_eq!(rules.moves.moves[1].dx.abs(), 1);
+        assert_eq!(rules.moves.moves[1].dy.abs(), 1);
+        for (c, r) in [(0i64, 511i64), (17, 400), (499, 3), (500, 3), (3, 3)] {
+            let (dx, dy) = ((500 - c).abs(), (3 - r).abs());
+            // Diagonal moves first, then straight ones, added one by one.
+            let mut g = 0.0;
+            for _ in 0..dx.min(dy) {
+                g += diagonal;
+            }
+            for _ in 0..(dx - dy).abs() {
+                g += straight;
+            }
+            assert_eq!(h.at(c, r), g, "({c}, {r})");
         }
     }
 

@@ -418,6 +418,10 @@ impl Search {
         debug_assert!(!self.plain || (headings == 1 && slots == 1));
         self.col_row = ColRow::new(self.rules.grid.cols);
         self.labels.to_goal = (!self.dijkstra).then(|| self.rules.goal_distance());
+        // Plain rules cost lengths only, which the move table makes exact
+        // multiples of one quantum: F is then exact, and the open list
+        // orders by its bits.
+        self.labels.heap.set_exact(self.plain);
         self.jumping = false;
         self.status = Status::NotStarted;
         self.labels.stats = Stats::default();
@@ -780,18 +784,22 @@ impl Search {
             goal: (gc as i64, gr as i64),
         };
         jg.directions(c, r, from, jump_dirs);
+        let straight = rules.table.length_nmi(1.0);
+        let diagonal = rules.table.length_nmi(std::f64::consts::SQRT_2);
         for &(dx, dy) in jump_dirs.iter() {
             let Some((jx, jy)) = jg.jump(c, r, dx, dy) else {
                 continue;
             };
+            // The moves' lengths as the table has them: exact multiples of
+            // its quantum, so the same G as the moves one by one.
             let steps = (jx - c).abs().max((jy - r).abs()) as f64;
             let unit = if dx != 0 && dy != 0 {
-                std::f64::consts::SQRT_2
+                diagonal
             } else {
-                1.0
+                straight
             };
             let label = Label {
-                g: g + steps * unit * grid.cell_nmi,
+                g: g + steps * unit,
                 t: None,
                 parent: state,
                 at: (jx, jy),

@@ -65,12 +65,9 @@ fn same_as_plain(
     let b = jumping.run();
     prop_assert_eq!(a.is_some(), b.is_some());
     if let (Some(a), Some(b)) = (a, b) {
-        prop_assert!(
-            (a.cost - b.cost).abs() < 1e-9,
-            "plain {} vs jumping {}",
-            a.cost,
-            b.cost
-        );
+        // Move lengths are exact multiples of one quantum, so the two
+        // least costs are one number, not two that differ by rounding.
+        prop_assert_eq!(a.cost, b.cost, "plain vs jumping");
         // The filled-in route is a run of single, allowed moves.
         prop_assert_eq!(b.cells[0], rules.start);
         prop_assert_eq!(*b.cells.last().unwrap(), rules.goal);
@@ -87,7 +84,7 @@ fn same_as_plain(
             );
             prop_assert!(rules.check(w[0], None, dir.unwrap(), w[1], 0.0).is_ok());
         }
-        prop_assert!((rules.terms(&b.cells).total - b.cost).abs() < 1e-9);
+        prop_assert_eq!(rules.terms(&b.cells).total, b.cost);
         prop_assert_eq!(b.times.len(), b.cells.len());
     }
     Ok(())

@@ -115,11 +115,8 @@ fn dijkstra_gives_the_same_lengths_on_arena() {
     assert!(dijkstra.dijkstra);
     for (a, d) in astar.results.iter().zip(&dijkstra.results) {
         let (la, ld) = (a.length.unwrap(), d.length.unwrap());
-        assert!(
-            (la - ld).abs() < 1e-9,
-            "line {}: A* {la}, Dijkstra {ld}",
-            a.query.line
-        );
+        // Exact sums (see `MoveTable`): one least length, to the bit.
+        assert_eq!(la, ld, "line {}: A* and Dijkstra", a.query.line);
         assert!(d.expanded >= a.expanded, "line {}", a.query.line);
     }
     assert!(dijkstra.summary.expanded > astar.summary.expanded);
