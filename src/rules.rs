@@ -321,14 +321,15 @@ pub struct MoveStep {
 ///
 /// Lengths are rounded up to a multiple of a power of two, the quantum,
 /// chosen per grid so that no sum of lengths a search forms (at most one
-/// move per state and the distance to go) reaches 2^52 quanta: those sums
-/// are then exact, in any order. Routes of equal length cost exactly the
-/// same (a tie, not a rounding difference), A* on plain rules works with
-/// exact F ([`crate::queue::RadixHeap::set_exact`]), and the octile H is
-/// exact too ([`GoalDistance`]). The quantum is at most 2^-25 of a cell's
-/// width on the largest grid (4096 x 4096, 32 directions; 2^-33 on a
-/// 512 x 512 map), and rounding up keeps every H that is a straight-line
-/// distance admissible.
+/// move per state and the distance to go) reaches 2^49 quanta
+/// ([`G_BITS`]): those sums are then exact, in any order. Routes of equal
+/// length cost exactly the same (a tie, not a rounding difference), A* on
+/// plain rules works with exact F ([`crate::queue::RadixHeap::set_exact`])
+/// and keeps G in 49 bits of an 8-byte record, and the octile H is exact
+/// too ([`GoalDistance`]). The quantum is at most 2^-23 of a cell's width
+/// on the largest grid (4096 x 4096, 32 directions; 2^-30 on a 512 x 512
+/// map), and rounding up keeps every H that is a straight-line distance
+/// admissible.
 #[derive(Debug)]
 pub struct MoveTable {
     /// Indexed by direction; the first `len` are the neighbourhood's.
@@ -365,6 +366,12 @@ impl MoveTable {
             t.reach = t.reach.max(m.dx.unsigned_abs()).max(m.dy.unsigned_abs());
         }
         t
+    }
+
+    /// The power of two that the lengths are multiples of, nmi (0 where
+    /// the grid is too fine for one).
+    pub fn quantum_nmi(&self) -> f64 {
+        self.quantum_nmi
     }
 
     /// The length of a move of `cells` cell widths, as the table has it
@@ -758,15 +765,20 @@ impl Rules {
     }
 }
 
+/// The bits of G in quanta: sums below `2^G_BITS` quanta are exact in an
+/// `f64` (up to 2^53), and fit the 49 bits a plain search's 8-byte record
+/// has for G.
+pub const G_BITS: u32 = 49;
+
 /// The quantum of a grid's move lengths (see [`MoveTable`]): the least
-/// power of two `q` with `bound < 2^52 q`, where `bound` exceeds every sum
+/// power of two `q` with `bound < 2^G_BITS q`, where `bound` exceeds every sum
 /// a search forms (a path through every cell once plus the distance to go,
 /// with moves of `longest` cell widths). 0 (no rounding) should that be
 /// below the smallest normal number.
 fn length_quantum(grid: &Grid, longest: f64) -> f64 {
     let moves = grid.cell_count() as f64 + grid.cols as f64 + grid.rows as f64;
     let bound = moves * longest * grid.cell_nmi;
-    let q = 2f64.powi(bound.log2().floor() as i32 + 1 - 52);
+    let q = 2f64.powi(bound.log2().floor() as i32 + 1 - G_BITS as i32);
     if q.is_normal() { q } else { 0.0 }
 }
 
@@ -862,7 +874,10 @@ mod tests {
                 q > 0.0 && q == 2f64.powi(q.log2() as i32),
                 "{q} is a power of two"
             );
-            assert!(q < 2f64.powi(-25), "{q} nmi: below a millimetre");
+            assert!(
+                q <= 2f64.powi(-23) * cell_nmi,
+                "{q} nmi: at most 2^-23 cell"
+            );
             let lengths: Vec<f64> = (0..t.len).map(|d| t.step(d).length_nmi).collect();
             for (d, &len) in lengths.iter().enumerate() {
                 let exact = rules.moves.moves[d].len * cell_nmi;

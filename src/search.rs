@@ -27,12 +27,15 @@
 //! # Storage
 //! The open list is a radix heap ([`crate::queue`]): A* with a consistent
 //! heuristic takes out F values that never decrease, which is all a radix
-//! heap needs. States live in one flat array indexed by `(cell * D + heading) * slots +
-//! slot`, 16 bytes each (cost, parent, generation stamp), plus the label
-//! times where time is kept. The arrays are allocated zeroed (the pages are
-//! only touched when used) and reused between queries: a generation counter
-//! marks which entries belong to the current query, so a new query clears
-//! nothing.
+//! heap needs. States live in one flat array indexed by `(cell * D +
+//! heading) * slots + slot`, 16 bytes each (cost, parent, generation
+//! stamp), plus the label times where time is kept; a plain search, whose
+//! states are cells, keeps them in 8 bytes each instead (`CellRec`: G in
+//! quanta, the move in, closed, an 8-bit generation). The arrays are
+//! allocated zeroed (the pages are only touched when used) and reused
+//! between queries: a generation counter marks which entries belong to the
+//! current query, so a new query clears nothing (the 8-byte records, once
+//! in 255 queries).
 
 use crate::airspace::CellId;
 use crate::geometry::v2;
@@ -61,6 +64,30 @@ struct Rec {
 
 // The state record is 16 bytes: the budget per (cell, heading) state.
 const _: () = assert!(std::mem::size_of::<Rec>() == 16);
+
+/// The record of a cell in a plain search ([`Rules::is_plain`]), whose
+/// states are cells: 8 bytes instead of 16, half the memory that an
+/// expansion's loads range over (2 MB for a 512 x 512 map). From the low
+/// bits up: the move into the cell plus one (its direction, or
+/// [`CellRec::FROM_START`]), the closed bit, the generation (as
+/// [`Rec::stamp`]'s: a record of another generation is of another query;
+/// 8 bits, so the array is zeroed once in 255 queries), and G in quanta of
+/// the move table, exact (G is a sum of lengths that are multiples of the
+/// quantum, below 2^49 of them: [`crate::rules::MoveTable`]).
+struct CellRec;
+
+impl CellRec {
+    const FROM: u64 = 0x3f;
+    const FROM_START: u64 = 33;
+    const CLOSED: u64 = 1 << 6;
+    const GENERATION_SHIFT: u32 = 7;
+    const GENERATIONS: u64 = 1 << 8;
+    const GENERATION: u64 = (Self::GENERATIONS - 1) << Self::GENERATION_SHIFT;
+    const G_SHIFT: u32 = 15;
+}
+
+// G's bits in a cell record are those the move table's quantum leaves it.
+const _: () = assert!(64 - CellRec::G_SHIFT == crate::rules::G_BITS);
 
 /// What happened to one move of an expanded state.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -230,6 +257,13 @@ struct Labels {
     /// as the state is closed by then.
     heap: RadixHeap<StateId>,
     generation: u32,
+    /// The records of a plain search ([`CellRec`]), by cell.
+    cells: Vec<u64>,
+    /// The generation of `cells`, in place ([`CellRec::GENERATION`]).
+    cell_generation: u64,
+    /// The move table's quantum and its inverse, for G in `cells`.
+    quantum: f64,
+    per_quantum: f64,
     stats: Stats,
     /// H; `None` for Dijkstra's algorithm (H = 0).
     to_goal: Option<GoalDistance>,
@@ -261,6 +295,45 @@ impl Labels {
         last.h = self.h(at);
         last.t = t;
         last.successors.clear();
+    }
+
+    /// [`Labels::relax`] in a plain search: the label of `cell` reached by
+    /// the move `from` (a direction, or [`CellRec::FROM_START`]).
+    #[inline(always)]
+    fn relax_cell(&mut self, cell: CellId, from: u64, g: f64, at: (i64, i64)) -> Outcome {
+        let r = self.cells[cell as usize];
+        let fresh = r & CellRec::GENERATION != self.cell_generation;
+        if !fresh {
+            if r & CellRec::CLOSED != 0 {
+                return Outcome::Closed(cell);
+            }
+            if g >= self.cell_g(r) {
+                return Outcome::NotBetter(cell);
+            }
+        }
+        // Exact: G is a whole number of quanta below 2^49.
+        let units = (g * self.per_quantum) as i64 as u64;
+        self.cells[cell as usize] = units << CellRec::G_SHIFT | self.cell_generation | from;
+        self.open(cell, g, at, fresh)
+    }
+
+    /// Puts a state whose label was just kept (cost `g`, in the cell at
+    /// `at`) on the open list.
+    #[inline(always)]
+    fn open(&mut self, id: StateId, g: f64, at: (i64, i64), fresh: bool) -> Outcome {
+        self.heap.push(g + self.h(at), id);
+        self.stats.pushed += 1;
+        if fresh {
+            Outcome::Opened(id)
+        } else {
+            Outcome::Improved(id)
+        }
+    }
+
+    /// G of a cell's record.
+    #[inline]
+    fn cell_g(&self, r: u64) -> f64 {
+        (r >> CellRec::G_SHIFT) as i64 as f64 * self.quantum
     }
 
     /// Ends an expansion.
@@ -295,14 +368,7 @@ impl Labels {
         if let Some(t) = l.t {
             self.times[id as usize] = t;
         }
-        let f = l.g + self.h(l.at);
-        self.heap.push(f, id);
-        self.stats.pushed += 1;
-        if fresh {
-            Outcome::Opened(id)
-        } else {
-            Outcome::Improved(id)
-        }
+        self.open(id, l.g, l.at, fresh)
     }
 }
 
@@ -326,7 +392,8 @@ pub struct Search {
     col_row: ColRow,
     /// Whether moves are judged by the static obstacles alone
     /// ([`Rules::is_plain`]), so that expansions read their verdicts from
-    /// the obstacle masks.
+    /// the obstacle masks, and cost their lengths, exact multiples of the
+    /// move table's quantum (so that the states are `CellRec`s).
     plain: bool,
     /// Whether `run` may use jump point search where it is exact.
     jump_points: bool,
@@ -350,6 +417,10 @@ impl Search {
                 times: Vec::new(),
                 heap: RadixHeap::new(),
                 generation: 0,
+                cells: Vec::new(),
+                cell_generation: 0,
+                quantum: 0.0,
+                per_quantum: 0.0,
                 stats: Stats::default(),
                 to_goal: None,
             },
@@ -414,8 +485,22 @@ impl Search {
         self.amax
             .extend((0..=d).map(|h| self.rules.amax_mask((h < d).then_some(h))));
         // Plain rules keep neither headings nor time slots.
-        self.plain = self.rules.is_plain();
+        self.plain = self.rules.is_plain() && self.rules.table.quantum_nmi() > 0.0;
         debug_assert!(!self.plain || (headings == 1 && slots == 1));
+        if self.plain {
+            let l = &mut self.labels;
+            if l.cells.len() < states {
+                l.cells = vec![0; states];
+                l.cell_generation = 0;
+            }
+            l.cell_generation += 1 << CellRec::GENERATION_SHIFT;
+            if l.cell_generation == CellRec::GENERATIONS << CellRec::GENERATION_SHIFT {
+                l.cells.fill(0);
+                l.cell_generation = 1 << CellRec::GENERATION_SHIFT;
+            }
+            l.quantum = self.rules.table.quantum_nmi();
+            l.per_quantum = 1.0 / l.quantum;
+        }
         self.col_row = ColRow::new(self.rules.grid.cols);
         self.labels.to_goal = (!self.dijkstra).then(|| self.rules.goal_distance());
         // Plain rules cost lengths only, which the move table makes exact
@@ -485,19 +570,39 @@ impl Search {
         if state == START {
             return (self.status != Status::NotStarted).then_some((0.0, true));
         }
+        if self.compact() {
+            let l = &self.labels;
+            let r = l.cells[state as usize];
+            return (r & CellRec::GENERATION == l.cell_generation)
+                .then(|| (l.cell_g(r), r & CellRec::CLOSED != 0));
+        }
         let r = &self.labels.recs[state as usize];
         (r.stamp >> 1 == self.labels.generation).then_some((r.g, r.stamp & 1 == 1))
+    }
+
+    /// Whether states have [`CellRec`] records: a plain search, state by
+    /// state.
+    #[inline]
+    fn compact(&self) -> bool {
+        self.plain && !self.jumping
+    }
+
+    /// The state a state's label comes from.
+    fn parent(&self, state: StateId) -> StateId {
+        if !self.compact() {
+            return self.labels.recs[state as usize].parent;
+        }
+        match self.labels.cells[state as usize] & CellRec::FROM {
+            CellRec::FROM_START => START,
+            d => (state as isize - self.rules.table.step(d as usize - 1).id_delta) as StateId,
+        }
     }
 
     /// Every state reached in this query, with its cost and whether it was
     /// expanded (a scan of the whole array: for display, not for speed).
     pub fn reached(&self) -> impl Iterator<Item = (StateId, f64, bool)> + '_ {
         let states = self.rules.grid.cell_count() * self.headings * self.slots;
-        self.labels.recs[..states]
-            .iter()
-            .enumerate()
-            .filter(|(_, r)| r.stamp >> 1 == self.labels.generation)
-            .map(|(i, r)| (i as StateId, r.g, r.stamp & 1 == 1))
+        (0..states as StateId).filter_map(|s| self.label(s).map(|(g, closed)| (s, g, closed)))
     }
 
     fn time_of(&self, state: StateId) -> f64 {
@@ -541,6 +646,19 @@ impl Search {
             Status::Running => {}
         }
         while let Some((_, state)) = self.labels.heap.pop() {
+            if self.compact() {
+                let r = self.labels.cells[state as usize];
+                if r & CellRec::CLOSED != 0 {
+                    continue; // an entry of a cell expanded already
+                }
+                if state == self.rules.goal {
+                    self.status = Status::Found(state);
+                    return Step::Found;
+                }
+                self.labels.cells[state as usize] = r | CellRec::CLOSED;
+                self.expand_plain(state, state, self.labels.cell_g(r));
+                return Step::Expanded(&self.last);
+            }
             let r = self.labels.recs[state as usize];
             if r.stamp & 1 == 1 {
                 continue; // an entry of a state expanded already
@@ -553,8 +671,6 @@ impl Search {
             self.labels.recs[state as usize].stamp |= 1;
             if self.jumping {
                 self.expand_jump(state, cell, r.g);
-            } else if self.plain {
-                self.expand_plain(state, cell, r.g);
             } else {
                 let t = self.time_of(state);
                 self.expand(state, cell, heading, r.g, t);
@@ -684,23 +800,24 @@ impl Search {
             let step = table.step(dir);
             let to = (cell as isize + step.id_delta) as CellId;
             let at = (c as i64 + step.dx as i64, r as i64 + step.dy as i64);
-            let label = Label {
-                g: g + step.length_nmi,
-                t: None,
-                parent: state,
-                at,
-            };
-            (to, label)
+            (to, g + step.length_nmi, at)
+        };
+        let from = |dir: usize| {
+            if state == START {
+                CellRec::FROM_START
+            } else {
+                dir as u64 + 1
+            }
         };
         if *record {
             for dir in bits(inside) {
-                let (to, label) = move_to(dir);
+                let (to, g2, at) = move_to(dir);
                 let outcome = if restricted >> dir & 1 == 1 {
                     Outcome::Rejected(Rule::Restricted)
                 } else if weather >> dir & 1 == 1 {
                     Outcome::Rejected(Rule::Weather)
                 } else {
-                    labels.relax(to, label)
+                    labels.relax_cell(to, from(dir), g2, at)
                 };
                 last.successors.push(Successor {
                     dir: dir as u8,
@@ -710,8 +827,8 @@ impl Search {
             }
         } else {
             for dir in bits(inside & !restricted & !weather) {
-                let (to, label) = move_to(dir);
-                labels.relax(to, label);
+                let (to, g2, at) = move_to(dir);
+                labels.relax_cell(to, from(dir), g2, at);
             }
         }
         labels.end();
@@ -821,8 +938,7 @@ impl Search {
     pub fn route_to(&self, state: StateId) -> Route {
         // Each buffer is made at its final size: a plan allocates its route
         // and nothing else.
-        let parent = |s: StateId| self.labels.recs[s as usize].parent;
-        let chain = std::iter::successors(Some(state), |&s| (s != START).then(|| parent(s)));
+        let chain = std::iter::successors(Some(state), |&s| (s != START).then(|| self.parent(s)));
         let mut ids: Vec<StateId> = Vec::with_capacity(chain.clone().count());
         ids.extend(chain);
         debug_assert!(!ids.contains(&NONE));
@@ -876,6 +992,65 @@ impl Search {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Plain rules on a 40 x 40 grid of 1 nmi cells with a wall across
+    /// the middle (a gap at its east end), start and goal as given.
+    fn walled(start: (u32, u32), goal: (u32, u32)) -> Rules {
+        let wall: Vec<String> = (0..39).map(|c| format!("[{c}, 20]")).collect();
+        let text = format!(
+            "name = \"walled\"\n[grid]\ncols = 40\nrows = 40\ncell_nmi = 1.0\n\
+             [aircraft]\nstart = [0.5, 0.5]\ngoal = [39.5, 39.5]\nspeed_kt = 450.0\n\
+             [limits]\namax_deg = 180.0\n[cost]\nturn_weight = 0.0\ndeviation_weight = 0.0\n\
+             [search]\nneighborhood = 8\n[[restricted]]\nname = \"wall\"\ncells = [{}]\n",
+            wall.join(", ")
+        );
+        let s = crate::scenario::Scenario::from_toml("walled", &text).unwrap();
+        let mut rules = Rules::for_scenario(&s);
+        rules.start = s.grid.id(start.0, start.1);
+        rules.goal = s.grid.id(goal.0, goal.1);
+        rules.reference = (s.grid.centre(rules.start), s.grid.centre(rules.goal));
+        rules
+    }
+
+    #[test]
+    fn cell_records_of_earlier_queries_never_leak_into_later_ones() {
+        // One search, hundreds of queries: more than the 255 generations a
+        // cell record tells apart. When a generation comes round again,
+        // the records of the query that had it must be gone, and every
+        // answer must be what a new search gives.
+        let north = walled((0, 39), (12, 39));
+        let south = walled((30, 5), (32, 6));
+        let fresh = |rules: &Rules| {
+            let mut s = Search::new(rules.clone(), false).unwrap();
+            s.set_jump_points(false);
+            let route = s.run().expect("a route");
+            (route.cells, route.cost, s.stats().expanded)
+        };
+        let run = |s: &mut Search| {
+            assert!(s.plain, "plain rules: cell records");
+            let route = s.run().expect("a route");
+            (route.cells, route.cost, s.stats().expanded)
+        };
+        let (want_north, want_south) = (fresh(&north), fresh(&south));
+        let mut reused = Search::new(north.clone(), false).unwrap();
+        reused.set_jump_points(false);
+        assert_eq!(run(&mut reused), want_north);
+        let first = reused.labels.cell_generation;
+        let mut came_round = 0;
+        for i in 1..600 {
+            reused.reset(south.clone()).unwrap();
+            if reused.labels.cell_generation == first {
+                came_round += 1;
+                for &c in &want_north.0 {
+                    assert_eq!(reused.label(c), None, "query {i}, cell {c}");
+                }
+            }
+            assert_eq!(run(&mut reused), want_south, "query {i}");
+        }
+        assert!(came_round >= 2, "the generations wrapped twice");
+        reused.reset(north).unwrap();
+        assert_eq!(run(&mut reused), want_north);
+    }
 
     #[test]
     fn column_and_row_by_multiplication_match_the_division() {
