@@ -192,6 +192,28 @@ impl std::fmt::Display for SetupError {
 
 impl std::error::Error for SetupError {}
 
+/// The number of bits set in a move mask. `u32::count_ones` is one
+/// instruction only where the target has POPCNT, which the default x86-64
+/// target does not assume (it is a dozen there); the masks of 8 moves are
+/// one byte, looked up.
+#[inline(always)]
+fn ones(mask: u32) -> u64 {
+    const BYTE: [u8; 256] = {
+        let mut t = [0; 256];
+        let mut i = 0;
+        while i < 256 {
+            t[i] = (i as u32).count_ones() as u8;
+            i += 1;
+        }
+        t
+    };
+    if mask < 256 {
+        BYTE[mask as usize] as u64
+    } else {
+        mask.count_ones() as u64
+    }
+}
+
 /// The set bits of a mask of moves, lowest first.
 #[inline]
 fn bits(mut mask: u32) -> impl Iterator<Item = usize> {
@@ -720,7 +742,7 @@ impl Search {
         let cell_nmi = rules.grid.cell_nmi;
         let a = v2((c as f64 + 0.5) * cell_nmi, (r as f64 + 0.5) * cell_nmi);
         let inside = table.inside_mask(c, r, rules.grid.cols, rules.grid.rows);
-        labels.stats.rejected[Rule::Amax as usize] += (inside & !within_amax).count_ones() as u64;
+        labels.stats.rejected[Rule::Amax as usize] += ones(inside & !within_amax);
         // Moves beyond Amax are only visited to record them.
         let moves = if record { inside } else { inside & within_amax };
         for dir in bits(moves) {
@@ -794,8 +816,8 @@ impl Search {
         let masks = rules.static_obstacles().masks(cell);
         let restricted = masks as u32 & inside;
         let weather = (masks >> 32) as u32 & inside & !restricted;
-        labels.stats.rejected[Rule::Restricted as usize] += restricted.count_ones() as u64;
-        labels.stats.rejected[Rule::Weather as usize] += weather.count_ones() as u64;
+        labels.stats.rejected[Rule::Restricted as usize] += ones(restricted);
+        labels.stats.rejected[Rule::Weather as usize] += ones(weather);
         let move_to = |dir: usize| {
             let step = table.step(dir);
             let to = (cell as isize + step.id_delta) as CellId;
@@ -1050,6 +1072,13 @@ mod tests {
         assert!(came_round >= 2, "the generations wrapped twice");
         reused.reset(north).unwrap();
         assert_eq!(run(&mut reused), want_north);
+    }
+
+    #[test]
+    fn ones_counts_the_bits_of_any_mask() {
+        for m in (0..1u32 << 16).chain([u32::MAX, 1 << 31, 0x8000_00ff, 0x0f0f_0f0f]) {
+            assert_eq!(ones(m), m.count_ones() as u64, "{m:#x}");
+        }
     }
 
     #[test]
