@@ -5,7 +5,8 @@
 //! Keys are non-negative `f64`s, whose bit patterns order as the numbers
 //! do. Each key has an image, `q`: by default a coarse one, its bits
 //! without the lowest 40 of the mantissa (the key to 1 part in 4096), and
-//! for exact keys ([`RadixHeap::set_exact`]) all its bits. Items live in
+//! for exact keys ([`RadixHeap::set_exact`]) all its bits; exact keys may
+//! also be whole numbers, such as costs in quanta ([`RadixHeap::push_bits`]). Items live in
 //! buckets by the highest 6-bit digit in which `q` differs from the last
 //! image taken out, and by the value of that digit: bucket `(level,
 //! digit)` holds the keys that agree with the last image above digit
@@ -203,7 +204,15 @@ impl<T: Copy> RadixHeap<T> {
     /// an ulp or so) goes with bucket 0's, in order.
     #[inline(always)]
     pub fn push(&mut self, key: f64, item: T) {
-        let k = key.max(0.0).to_bits();
+        self.push_bits(key.max(0.0).to_bits(), item);
+    }
+
+    /// Adds an item by the bits of its key: those of a non-negative `f64`,
+    /// or, in an exact heap ([`RadixHeap::set_exact`]), any whole number
+    /// that orders as the keys do (costs in quanta, say). One heap's keys
+    /// are all of one kind between two [`RadixHeap::clear`]s.
+    #[inline(always)]
+    pub fn push_bits(&mut self, k: u64, item: T) {
         let b = self.bucket(self.image(k).max(self.last));
         if b.0 == 0 {
             match self.buckets[0].last() {
@@ -238,6 +247,13 @@ impl<T: Copy> RadixHeap<T> {
     /// Takes out an item with the least key: `(key, item)`.
     #[inline]
     pub fn pop(&mut self) -> Option<(f64, T)> {
+        self.pop_bits().map(|(k, item)| (f64::from_bits(k), item))
+    }
+
+    /// [`RadixHeap::pop`], with the key's bits as pushed
+    /// ([`RadixHeap::push_bits`]).
+    #[inline]
+    pub fn pop_bits(&mut self) -> Option<(u64, T)> {
         if self.len == 0 {
             return None;
         }
@@ -258,7 +274,7 @@ impl<T: Copy> RadixHeap<T> {
         } else {
             self.buckets[0].pop().expect("not empty")
         };
-        Some((f64::from_bits(k), item))
+        Some((k, item))
     }
 
     /// Empties the first non-empty bucket into lower ones, the least image

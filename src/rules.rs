@@ -314,6 +314,8 @@ pub struct MoveStep {
     pub id_delta: isize,
     /// The length, rounded up to a multiple of the table's quantum.
     pub length_nmi: f64,
+    /// The length in quanta (0 where the table has no quantum).
+    pub quanta: u64,
 }
 
 /// The moves laid on one grid: for each direction, the change of cell id
@@ -362,6 +364,7 @@ impl MoveTable {
                 dy: m.dy,
                 id_delta: m.dy as isize * cols + m.dx as isize,
                 length_nmi: t.length_nmi(m.len),
+                quanta: t.quanta(t.length_nmi(m.len)),
             };
             t.reach = t.reach.max(m.dx.unsigned_abs()).max(m.dy.unsigned_abs());
         }
@@ -372,6 +375,14 @@ impl MoveTable {
     /// the grid is too fine for one).
     pub fn quantum_nmi(&self) -> f64 {
         self.quantum_nmi
+    }
+
+    /// A multiple of the quantum, in quanta (0 where there is none).
+    pub fn quanta(&self, nmi: f64) -> u64 {
+        if self.quantum_nmi == 0.0 {
+            return 0;
+        }
+        (nmi / self.quantum_nmi) as u64
     }
 
     /// The length of a move of `cells` cell widths, as the table has it
@@ -549,13 +560,15 @@ impl Rules {
     /// knows each cell's column and row (no division, no lookups).
     pub fn goal_distance(&self) -> GoalDistance {
         let (gc, gr) = self.grid.col_row(self.goal);
+        let t = &self.table;
+        let octile = (self.moves.neighborhood == Neighborhood::N8)
+            .then(|| (t.length_nmi(1.0), t.length_nmi(std::f64::consts::SQRT_2)));
         GoalDistance {
             goal: (gc as i64, gr as i64),
             cell_nmi: self.grid.cell_nmi,
-            octile: (self.moves.neighborhood == Neighborhood::N8).then(|| {
-                let t = &self.table;
-                (t.length_nmi(1.0), t.length_nmi(std::f64::consts::SQRT_2))
-            }),
+            octile,
+            octile_quanta: octile.map(|(s, d)| (t.quanta(s), t.quanta(d))),
+            quantum_nmi: t.quantum_nmi(),
         }
     }
 
@@ -790,6 +803,9 @@ pub struct GoalDistance {
     /// For the octile distance: the lengths of a straight and a diagonal
     /// move as the move table has them, so that H is exact like G.
     octile: Option<(f64, f64)>,
+    /// The same in quanta of the move table.
+    octile_quanta: Option<(u64, u64)>,
+    quantum_nmi: f64,
 }
 
 impl GoalDistance {
@@ -803,6 +819,24 @@ impl GoalDistance {
             return (hi - lo) * straight + lo * diagonal;
         }
         (dx * dx + dy * dy).sqrt() * self.cell_nmi
+    }
+
+    /// H at the cell `(c, r)` in quanta of the move table, for a search
+    /// whose G is in quanta (where the table has a quantum). The octile
+    /// distance is a whole number of quanta, exactly [`GoalDistance::at`];
+    /// the straight line is rounded down, and one quantum less against
+    /// the rounding of the square root, so it stays admissible and
+    /// consistent (G is whole quanta: if `h(a) <= c + h(b)` then
+    /// `floor(h(a)) <= c + floor(h(b))`).
+    #[inline]
+    pub fn at_quanta(&self, c: i64, r: i64) -> u64 {
+        let dx = (c - self.goal.0).unsigned_abs();
+        let dy = (r - self.goal.1).unsigned_abs();
+        if let Some((straight, diagonal)) = self.octile_quanta {
+            let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
+            return (hi - lo) * straight + lo * diagonal;
+        }
+        ((self.at(c, r) / self.quantum_nmi) as u64).saturating_sub(1)
     }
 }
 
@@ -925,6 +959,37 @@ mod tests {
                 g += straight;
             }
             assert_eq!(h.at(c, r), g, "({c}, {r})");
+        }
+    }
+
+    #[test]
+    fn h_in_quanta_is_exact_for_8_moves_and_consistent_for_all() {
+        for n in [Neighborhood::N8, Neighborhood::N16, Neighborhood::N32] {
+            let mut rules = rules_on(64, 48, 2.0, n);
+            rules.goal = rules.grid.id(41, 7);
+            let h = rules.goal_distance();
+            let q = rules.table.quantum_nmi();
+            for cell in 0..rules.grid.cell_count() as CellId {
+                let (c, r) = rules.grid.col_row(cell);
+                let (c, r) = (c as i64, r as i64);
+                let hq = h.at_quanta(c, r);
+                if n == Neighborhood::N8 {
+                    assert_eq!(hq as f64 * q, h.at(c, r), "({c}, {r})");
+                } else {
+                    assert!(hq as f64 * q <= h.at(c, r), "({c}, {r}) {n:?}");
+                }
+                // Consistent: no move lowers G + H.
+                for d in 0..rules.moves.len() {
+                    let s = rules.table.step(d);
+                    let (c2, r2) = (c + s.dx as i64, r + s.dy as i64);
+                    if (0..64).contains(&c2) && (0..48).contains(&r2) {
+                        assert!(
+                            hq <= s.quanta + h.at_quanta(c2, r2),
+                            "({c}, {r}) dir {d} {n:?}"
+                        );
+                    }
+                }
+            }
         }
     }
 

@@ -31,11 +31,12 @@
 //! heading) * slots + slot`, 16 bytes each (cost, parent, generation
 //! stamp), plus the label times where time is kept; a plain search, whose
 //! states are cells, keeps them in 8 bytes each instead (`CellRec`: G in
-//! quanta, the move in, closed, an 8-bit generation). The arrays are
-//! allocated zeroed (the pages are only touched when used) and reused
-//! between queries: a generation counter marks which entries belong to the
-//! current query, so a new query clears nothing (the 8-byte records, once
-//! in 255 queries).
+//! quanta, the move in, closed, an 8-bit generation), and does its
+//! arithmetic in whole quanta of the move table: G, H and the open list's
+//! F are integers. The arrays are allocated zeroed (the pages are only
+//! touched when used) and reused between queries: a generation counter
+//! marks which entries belong to the current query, so a new query clears
+//! nothing (the 8-byte records, once in 255 queries).
 
 use crate::airspace::CellId;
 use crate::geometry::v2;
@@ -283,9 +284,8 @@ struct Labels {
     cells: Vec<u64>,
     /// The generation of `cells`, in place ([`CellRec::GENERATION`]).
     cell_generation: u64,
-    /// The move table's quantum and its inverse, for G in `cells`.
+    /// The move table's quantum, nmi, for G in `cells`.
     quantum: f64,
-    per_quantum: f64,
     stats: Stats,
     /// H; `None` for Dijkstra's algorithm (H = 0).
     to_goal: Option<GoalDistance>,
@@ -319,31 +319,31 @@ impl Labels {
         last.successors.clear();
     }
 
-    /// [`Labels::relax`] in a plain search: the label of `cell` reached by
-    /// the move `from` (a direction, or [`CellRec::FROM_START`]).
+    /// [`Labels::relax`] in a plain search, in whole quanta of the move
+    /// table: the label of `cell` at cost `g` (quanta), reached by the move
+    /// `from` (a direction plus one, or [`CellRec::FROM_START`]). The open
+    /// list's key is F in quanta, exact.
     #[inline(always)]
-    fn relax_cell(&mut self, cell: CellId, from: u64, g: f64, at: (i64, i64)) -> Outcome {
+    fn relax_cell(&mut self, cell: CellId, from: u64, g: u64, at: (i64, i64)) -> Outcome {
         let r = self.cells[cell as usize];
         let fresh = r & CellRec::GENERATION != self.cell_generation;
         if !fresh {
             if r & CellRec::CLOSED != 0 {
                 return Outcome::Closed(cell);
             }
-            if g >= self.cell_g(r) {
+            if g >= r >> CellRec::G_SHIFT {
                 return Outcome::NotBetter(cell);
             }
         }
-        // Exact: G is a whole number of quanta below 2^49.
-        let units = (g * self.per_quantum) as i64 as u64;
-        self.cells[cell as usize] = units << CellRec::G_SHIFT | self.cell_generation | from;
-        self.open(cell, g, at, fresh)
+        self.cells[cell as usize] = g << CellRec::G_SHIFT | self.cell_generation | from;
+        let h = self.to_goal.map_or(0, |d| d.at_quanta(at.0, at.1));
+        self.heap.push_bits(g + h, cell);
+        self.opened(cell, fresh)
     }
 
-    /// Puts a state whose label was just kept (cost `g`, in the cell at
-    /// `at`) on the open list.
+    /// Counts a state just put on the open list, and says how.
     #[inline(always)]
-    fn open(&mut self, id: StateId, g: f64, at: (i64, i64), fresh: bool) -> Outcome {
-        self.heap.push(g + self.h(at), id);
+    fn opened(&mut self, id: StateId, fresh: bool) -> Outcome {
         self.stats.pushed += 1;
         if fresh {
             Outcome::Opened(id)
@@ -352,10 +352,16 @@ impl Labels {
         }
     }
 
-    /// G of a cell's record.
+    /// A cost in quanta of the move table, nmi.
+    #[inline]
+    fn nmi(&self, quanta: u64) -> f64 {
+        quanta as f64 * self.quantum
+    }
+
+    /// G of a cell's record, nmi.
     #[inline]
     fn cell_g(&self, r: u64) -> f64 {
-        (r >> CellRec::G_SHIFT) as i64 as f64 * self.quantum
+        self.nmi(r >> CellRec::G_SHIFT)
     }
 
     /// Ends an expansion.
@@ -390,7 +396,8 @@ impl Labels {
         if let Some(t) = l.t {
             self.times[id as usize] = t;
         }
-        self.open(id, l.g, l.at, fresh)
+        self.heap.push(l.g + self.h(l.at), id);
+        self.opened(id, fresh)
     }
 }
 
@@ -442,7 +449,6 @@ impl Search {
                 cells: Vec::new(),
                 cell_generation: 0,
                 quantum: 0.0,
-                per_quantum: 0.0,
                 stats: Stats::default(),
                 to_goal: None,
             },
@@ -521,7 +527,6 @@ impl Search {
                 l.cell_generation = 1 << CellRec::GENERATION_SHIFT;
             }
             l.quantum = self.rules.table.quantum_nmi();
-            l.per_quantum = 1.0 / l.quantum;
         }
         self.col_row = ColRow::new(self.rules.grid.cols);
         self.labels.to_goal = (!self.dijkstra).then(|| self.rules.goal_distance());
@@ -659,7 +664,7 @@ impl Search {
                 if self.jumping {
                     self.expand_jump(START, start, 0.0);
                 } else if self.plain {
-                    self.expand_plain(START, start, 0.0);
+                    self.expand_plain(START, start, 0);
                 } else {
                     self.expand(START, start, None, 0.0, self.rules.t0);
                 }
@@ -667,7 +672,7 @@ impl Search {
             }
             Status::Running => {}
         }
-        while let Some((_, state)) = self.labels.heap.pop() {
+        while let Some((_, state)) = self.labels.heap.pop_bits() {
             if self.compact() {
                 let r = self.labels.cells[state as usize];
                 if r & CellRec::CLOSED != 0 {
@@ -678,7 +683,7 @@ impl Search {
                     return Step::Found;
                 }
                 self.labels.cells[state as usize] = r | CellRec::CLOSED;
-                self.expand_plain(state, state, self.labels.cell_g(r));
+                self.expand_plain(state, state, r >> CellRec::G_SHIFT);
                 return Step::Expanded(&self.last);
             }
             let r = self.labels.recs[state as usize];
@@ -800,9 +805,11 @@ impl Search {
     /// [`Search::expand`] where the rules are plain ([`Rules::is_plain`]):
     /// a move is allowed unless the static obstacles block it, and costs
     /// its length, so one load of the cell's obstacle masks judges all its
-    /// moves.
-    fn expand_plain(&mut self, state: StateId, cell: CellId, g: f64) {
-        let (c, r) = self.begin_expansion(state, cell, g, f64::NAN);
+    /// moves. Costs are in whole quanta of the move table (`g` too), so
+    /// the labels are compared and the open list ordered by integers.
+    fn expand_plain(&mut self, state: StateId, cell: CellId, g: u64) {
+        let g_nmi = self.labels.nmi(g);
+        let (c, r) = self.begin_expansion(state, cell, g_nmi, f64::NAN);
         let Search {
             rules,
             labels,
@@ -822,7 +829,7 @@ impl Search {
             let step = table.step(dir);
             let to = (cell as isize + step.id_delta) as CellId;
             let at = (c as i64 + step.dx as i64, r as i64 + step.dy as i64);
-            (to, g + step.length_nmi, at)
+            (to, g + step.quanta, at)
         };
         let from = |dir: usize| {
             if state == START {
