@@ -325,13 +325,14 @@ pub struct MoveStep {
 /// chosen per grid so that no sum of lengths a search forms (at most one
 /// move per state and the distance to go) reaches 2^49 quanta
 /// ([`G_BITS`]): those sums are then exact, in any order. Routes of equal
-/// length cost exactly the same (a tie, not a rounding difference), A* on
-/// plain rules works with exact F ([`crate::queue::RadixHeap::set_exact`])
-/// and keeps G in 49 bits of an 8-byte record, and the octile H is exact
-/// too ([`GoalDistance`]). The quantum is at most 2^-23 of a cell's width
-/// on the largest grid (4096 x 4096, 32 directions; 2^-30 on a 512 x 512
-/// map), and rounding up keeps every H that is a straight-line distance
-/// admissible.
+/// length cost exactly the same (a tie, not a rounding difference), and
+/// A* on plain rules adds and compares costs as whole numbers of quanta
+/// (G in 49 bits of an 8-byte record, H in quanta: the octile distance
+/// exactly, the straight line rounded down, [`GoalDistance::at_quanta`];
+/// F exact, [`crate::queue::RadixHeap::set_exact`]). The quantum is below
+/// 2^-22 of a cell's width on the largest grid (4096 x 4096, 32
+/// directions; below 2^-29 on a 512 x 512 map of 8 directions), and
+/// rounding up keeps every H that is a straight-line distance admissible.
 #[derive(Debug)]
 pub struct MoveTable {
     /// Indexed by direction; the first `len` are the neighbourhood's.
@@ -786,12 +787,18 @@ pub const G_BITS: u32 = 49;
 /// The quantum of a grid's move lengths (see [`MoveTable`]): the least
 /// power of two `q` with `bound < 2^G_BITS q`, where `bound` exceeds every sum
 /// a search forms (a path through every cell once plus the distance to go,
-/// with moves of `longest` cell widths). 0 (no rounding) should that be
-/// below the smallest normal number.
+/// with moves of `longest` cell widths), so `q <= bound / 2^(G_BITS - 1)`.
+/// 0 (no rounding) where that is not a normal number (or the bound is not
+/// finite: cells of some 1e300 nmi).
 fn length_quantum(grid: &Grid, longest: f64) -> f64 {
     let moves = grid.cell_count() as f64 + grid.cols as f64 + grid.rows as f64;
     let bound = moves * longest * grid.cell_nmi;
-    let q = 2f64.powi(bound.log2().floor() as i32 + 1 - G_BITS as i32);
+    if !bound.is_normal() {
+        return 0.0;
+    }
+    // floor(log2(bound)), exactly: the binary exponent of a normal number.
+    let exponent = ((bound.to_bits() >> 52) & 0x7ff) as i32 - 1023;
+    let q = 2f64.powi(exponent + 1 - G_BITS as i32);
     if q.is_normal() { q } else { 0.0 }
 }
 
@@ -898,8 +905,11 @@ mod tests {
         for (cols, cell_nmi, n) in [
             (30, 2.0, Neighborhood::N8),
             (512, 1.0, Neighborhood::N8),
+            (512, 1.9, Neighborhood::N8),
             (300, 0.3, Neighborhood::N16),
             (4096, 1.0, Neighborhood::N32),
+            (4096, 1.3, Neighborhood::N32),
+            (4096, 1.99, Neighborhood::N32),
         ] {
             let rules = rules_on(cols, cols, cell_nmi, n);
             let t = &rules.table;
@@ -908,9 +918,15 @@ mod tests {
                 q > 0.0 && q == 2f64.powi(q.log2() as i32),
                 "{q} is a power of two"
             );
+            // The bound on the sums a search forms is below 2^49 quanta,
+            // and the quantum the least power of two that makes it so.
+            let longest = rules.moves.moves.iter().map(|m| m.len).fold(1.0, f64::max);
+            let bound = (cols as f64 * cols as f64 + 2.0 * cols as f64) * longest * cell_nmi;
+            assert!(bound < 2f64.powi(G_BITS as i32) * q && bound >= 2f64.powi(48) * q);
+            let most = if cols == 4096 { -22 } else { -29 };
             assert!(
-                q <= 2f64.powi(-23) * cell_nmi,
-                "{q} nmi: at most 2^-23 cell"
+                q < 2f64.powi(most) * cell_nmi,
+                "{q} nmi for {cols} cells of {cell_nmi}"
             );
             let lengths: Vec<f64> = (0..t.len).map(|d| t.step(d).length_nmi).collect();
             for (d, &len) in lengths.iter().enumerate() {
@@ -933,6 +949,28 @@ mod tests {
             let forward: f64 = walk.iter().sum();
             let backward: f64 = walk.iter().rev().sum();
             assert_eq!(forward.to_bits(), backward.to_bits(), "{cols} cells, {n:?}");
+        }
+    }
+
+    #[test]
+    fn cells_too_large_or_too_small_for_a_quantum_plan_unrounded() {
+        for cell_nmi in [1e308, 1e-300] {
+            let mut s = Scenario::from_toml("case1.toml", crate::scenario::CASE1_TOML).unwrap();
+            s.grid = Grid {
+                cols: 2,
+                rows: 2,
+                cell_nmi,
+            };
+            s.aircraft.start = crate::geometry::v2(0.5 * cell_nmi, 0.5 * cell_nmi);
+            s.aircraft.goal = crate::geometry::v2(1.5 * cell_nmi, 1.5 * cell_nmi);
+            (s.restricted, s.weather, s.traffic, s.updates) = Default::default();
+            s.limits.dmax_nmi = None;
+            let rules = Rules::for_scenario(&s);
+            assert_eq!(rules.table.quantum_nmi(), 0.0, "{cell_nmi}");
+            assert_eq!(rules.table.length_nmi(1.0), cell_nmi);
+            let mut search = crate::search::Search::new(rules.clone(), false).unwrap();
+            let route = search.run().expect("a route on a free grid");
+            assert_eq!(*route.cells.last().unwrap(), rules.goal);
         }
     }
 

@@ -531,8 +531,9 @@ impl Search {
         self.col_row = ColRow::new(self.rules.grid.cols);
         self.labels.to_goal = (!self.dijkstra).then(|| self.rules.goal_distance());
         // Plain rules cost lengths only, which the move table makes exact
-        // multiples of one quantum: F is then exact, and the open list
-        // orders by its bits.
+        // multiples of one quantum: the plain search's F is a whole number
+        // of quanta, and jump points' F an exact sum (8 directions, octile
+        // H), so the open list orders by the keys' bits.
         self.labels.heap.set_exact(self.plain);
         self.jumping = false;
         self.status = Status::NotStarted;
