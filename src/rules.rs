@@ -360,12 +360,13 @@ impl MoveTable {
         };
         for i in 0..moves.len() {
             let m = &moves.moves[i];
+            let length_nmi = t.length_nmi(m.len);
             t.steps[i] = MoveStep {
                 dx: m.dx,
                 dy: m.dy,
                 id_delta: m.dy as isize * cols + m.dx as isize,
-                length_nmi: t.length_nmi(m.len),
-                quanta: t.quanta(t.length_nmi(m.len)),
+                length_nmi,
+                quanta: t.quanta(length_nmi),
             };
             t.reach = t.reach.max(m.dx.unsigned_abs()).max(m.dy.unsigned_abs());
         }
@@ -384,6 +385,15 @@ impl MoveTable {
             return 0;
         }
         (nmi / self.quantum_nmi) as u64
+    }
+
+    /// The lengths of a straight and a diagonal move of one cell, as the
+    /// table has them (for the octile distance and for jumps).
+    pub fn octile_lengths(&self) -> (f64, f64) {
+        (
+            self.length_nmi(1.0),
+            self.length_nmi(std::f64::consts::SQRT_2),
+        )
     }
 
     /// The length of a move of `cells` cell widths, as the table has it
@@ -562,8 +572,7 @@ impl Rules {
     pub fn goal_distance(&self) -> GoalDistance {
         let (gc, gr) = self.grid.col_row(self.goal);
         let t = &self.table;
-        let octile = (self.moves.neighborhood == Neighborhood::N8)
-            .then(|| (t.length_nmi(1.0), t.length_nmi(std::f64::consts::SQRT_2)));
+        let octile = (self.moves.neighborhood == Neighborhood::N8).then(|| t.octile_lengths());
         GoalDistance {
             goal: (gc as i64, gr as i64),
             cell_nmi: self.grid.cell_nmi,

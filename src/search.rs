@@ -931,8 +931,7 @@ impl Search {
             goal: (gc as i64, gr as i64),
         };
         jg.directions(c, r, from, jump_dirs);
-        let straight = rules.table.length_nmi(1.0);
-        let diagonal = rules.table.length_nmi(std::f64::consts::SQRT_2);
+        let (straight, diagonal) = rules.table.octile_lengths();
         for &(dx, dy) in jump_dirs.iter() {
             let Some((jx, jy)) = jg.jump(c, r, dx, dy) else {
                 continue;
