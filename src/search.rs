@@ -27,10 +27,16 @@
 //! # Storage
 //! The open list is a radix heap ([`crate::queue`]): A* with a consistent
 //! heuristic takes out F values that never decrease, which is all a radix
-//! heap needs. States live in one flat array indexed by `(cell * D +
-//! heading) * slots + slot`, 16 bytes each (cost, parent, generation
-//! stamp), plus the label times where time is kept; a plain search, whose
-//! states are cells, keeps them in 8 bytes each instead (`CellRec`: G in
+//! heap needs. A plain search, whose F are whole quanta that lie within
+//! twice the longest move above the least, uses Dial's buckets instead
+//! ([`crate::queue::DialQueue`]), which never move an item twice; and
+//! [`Search::run`] runs it as one loop over the same pop and expansion
+//! that [`Search::step`] does one at a time.
+//!
+//! States live in one flat array indexed by
+//! `(cell * D + heading) * slots + slot`, 16 bytes each (cost, parent,
+//! generation stamp), plus the label times where time is kept; a plain
+//! search, whose states are cells, keeps them in 8 bytes each instead (`CellRec`: G in
 //! quanta, the move in, closed, an 8-bit generation), and does its
 //! arithmetic in whole quanta of the move table: G, H and the open list's
 //! F are integers. The arrays are allocated zeroed (the pages are only
@@ -40,8 +46,8 @@
 
 use crate::airspace::CellId;
 use crate::geometry::v2;
-use crate::queue::RadixHeap;
-use crate::rules::{GoalDistance, Rule, Rules};
+use crate::queue::{DialQueue, RadixHeap};
+use crate::rules::{GoalDistance, MoveTable, Rule, Rules, StaticObstacles};
 
 /// An index into the state array, or [`START`].
 pub type StateId = u32;
@@ -279,6 +285,8 @@ struct Labels {
     /// least of them, as a label only improves), and the rest are skipped
     /// as the state is closed by then.
     heap: RadixHeap<StateId>,
+    /// The open list of a plain search by cells: F in quanta.
+    dial: DialQueue<StateId>,
     generation: u32,
     /// The records of a plain search ([`CellRec`]), by cell.
     cells: Vec<u64>,
@@ -319,26 +327,18 @@ impl Labels {
         last.successors.clear();
     }
 
-    /// [`Labels::relax`] in a plain search, in whole quanta of the move
-    /// table: the label of `cell` at cost `g` (quanta), reached by the move
-    /// `from` (a direction plus one, or [`CellRec::FROM_START`]). The open
-    /// list's key is F in quanta, exact.
+    /// The parts of the labels that a plain expansion writes, borrowed
+    /// apart so that its loop keeps them in registers (through `&mut self`
+    /// they would be read again after every push).
     #[inline(always)]
-    fn relax_cell(&mut self, cell: CellId, from: u64, g: u64, at: (i64, i64)) -> Outcome {
-        let r = self.cells[cell as usize];
-        let fresh = r & CellRec::GENERATION != self.cell_generation;
-        if !fresh {
-            if r & CellRec::CLOSED != 0 {
-                return Outcome::Closed(cell);
-            }
-            if g >= r >> CellRec::G_SHIFT {
-                return Outcome::NotBetter(cell);
-            }
+    fn plain(&mut self) -> PlainLabels<'_> {
+        PlainLabels {
+            cells: &mut self.cells,
+            heap: &mut self.dial,
+            generation: self.cell_generation,
+            to_goal: self.to_goal,
+            stats: &mut self.stats,
         }
-        self.cells[cell as usize] = g << CellRec::G_SHIFT | self.cell_generation | from;
-        let h = self.to_goal.map_or(0, |d| d.at_quanta(at.0, at.1));
-        self.heap.push_bits(g + h, cell);
-        self.opened(cell, fresh)
     }
 
     /// Counts a state just put on the open list, and says how.
@@ -366,7 +366,7 @@ impl Labels {
 
     /// Ends an expansion.
     fn end(&mut self) {
-        self.stats.max_open = self.stats.max_open.max(self.heap.len());
+        self.stats.max_open = self.stats.max_open.max(self.heap.len() + self.dial.len());
     }
 
     /// Offers a label to a state: it is kept (and the state opened) if the
@@ -398,6 +398,155 @@ impl Labels {
         }
         self.heap.push(l.g + self.h(l.at), id);
         self.opened(id, fresh)
+    }
+}
+
+/// [`Labels`] as a plain expansion relaxes them ([`Labels::plain`]).
+struct PlainLabels<'a> {
+    cells: &'a mut [u64],
+    heap: &'a mut DialQueue<StateId>,
+    generation: u64,
+    to_goal: Option<GoalDistance>,
+    stats: &'a mut Stats,
+}
+
+/// What a plain expansion reads besides the labels: the moves, the static
+/// obstacles and the grid.
+struct PlainGrid<'a> {
+    table: &'a MoveTable,
+    obstacles: &'a StaticObstacles,
+    col_row: ColRow,
+    cols: u32,
+    rows: u32,
+}
+
+impl PlainGrid<'_> {
+    fn of(rules: &Rules, col_row: ColRow) -> PlainGrid<'_> {
+        PlainGrid {
+            table: &rules.table,
+            obstacles: rules.static_obstacles(),
+            col_row,
+            cols: rules.grid.cols,
+            rows: rules.grid.rows,
+        }
+    }
+
+    /// The column and row of `cell`, the moves from it that stay inside
+    /// the grid, and those of them that the static areas and the static
+    /// weather block.
+    #[inline(always)]
+    fn judge(&self, cell: CellId) -> ((u32, u32), u32, u32, u32) {
+        let (c, r) = self.col_row.of(cell);
+        let inside = self.table.inside_mask(c, r, self.cols, self.rows);
+        let masks = self.obstacles.masks(cell);
+        let restricted = masks as u32 & inside;
+        let weather = (masks >> 32) as u32 & inside & !restricted;
+        ((c, r), inside, restricted, weather)
+    }
+
+    /// The move `dir` from `cell` (at column and row `at`) reached at cost
+    /// `g`: the cell it reaches, its record's move in (from [`START`] if
+    /// `start`), its cost and its column and row.
+    #[inline(always)]
+    fn move_to(
+        &self,
+        cell: CellId,
+        at: (u32, u32),
+        dir: usize,
+        g: u64,
+        start: bool,
+    ) -> (CellId, u64, u64, (i64, i64)) {
+        let step = self.table.step(dir);
+        let to = (cell as isize + step.id_delta) as CellId;
+        let from = if start {
+            CellRec::FROM_START
+        } else {
+            dir as u64 + 1
+        };
+        let at = (at.0 as i64 + step.dx as i64, at.1 as i64 + step.dy as i64);
+        (to, from, g + step.quanta, at)
+    }
+}
+
+/// What [`PlainLabels::pop`] took off the open list.
+enum Popped {
+    /// A cell to expand, and its G in quanta; it is closed now.
+    Open(CellId, u64),
+    /// The goal.
+    Goal(CellId),
+    /// Nothing: the open list is empty.
+    Empty,
+}
+
+impl PlainLabels<'_> {
+    /// [`Labels::relax`] in a plain search, in whole quanta of the move
+    /// table: the label of `cell` at cost `g` (quanta), reached by the move
+    /// `from` (a direction plus one, or [`CellRec::FROM_START`]). The open
+    /// list's key is F in quanta, exact.
+    #[inline(always)]
+    fn relax(&mut self, cell: CellId, from: u64, g: u64, at: (i64, i64)) -> Outcome {
+        let r = self.cells[cell as usize];
+        // One branch, not three (fresh, closed, dearer): the cost a label
+        // must be below to be kept, worked out without branches: any for a
+        // record of an earlier query, none for a closed cell, else its G.
+        let fresh = r & CellRec::GENERATION != self.generation;
+        let closed = r & CellRec::CLOSED != 0;
+        let below = std::hint::select_unpredictable(
+            fresh,
+            u64::MAX,
+            std::hint::select_unpredictable(closed, 0, r >> CellRec::G_SHIFT),
+        );
+        if g >= below {
+            return if r & CellRec::CLOSED != 0 {
+                Outcome::Closed(cell)
+            } else {
+                Outcome::NotBetter(cell)
+            };
+        }
+        self.cells[cell as usize] = g << CellRec::G_SHIFT | self.generation | from;
+        let h = self.to_goal.map_or(0, |d| d.at_quanta(at.0, at.1));
+        self.heap.push(g + h, cell);
+        self.stats.pushed += 1;
+        if fresh {
+            Outcome::Opened(cell)
+        } else {
+            Outcome::Improved(cell)
+        }
+    }
+
+    /// Takes the least F off the open list, skipping the entries of cells
+    /// expanded already, and closes it unless it is the goal.
+    #[inline(always)]
+    fn pop(&mut self, goal: CellId) -> Popped {
+        while let Some((_, cell)) = self.heap.pop() {
+            let r = self.cells[cell as usize];
+            if r & CellRec::CLOSED != 0 {
+                continue; // an entry of a cell expanded already
+            }
+            if cell == goal {
+                return Popped::Goal(cell);
+            }
+            self.cells[cell as usize] = r | CellRec::CLOSED;
+            return Popped::Open(cell, r >> CellRec::G_SHIFT);
+        }
+        Popped::Empty
+    }
+
+    /// Expands `cell` at cost `g` (quanta) without recording the moves'
+    /// outcomes: counts it and its blocked moves, and relaxes the others.
+    /// `start`: whether this is the start, whose moves come from
+    /// [`START`].
+    #[inline(always)]
+    fn expand(&mut self, grid: &PlainGrid, cell: CellId, g: u64, start: bool) {
+        let (at, inside, restricted, weather) = grid.judge(cell);
+        self.stats.expanded += 1;
+        self.stats.rejected[Rule::Restricted as usize] += ones(restricted);
+        self.stats.rejected[Rule::Weather as usize] += ones(weather);
+        for dir in bits(inside & !restricted & !weather) {
+            let (to, from, g2, at2) = grid.move_to(cell, at, dir, g, start);
+            self.relax(to, from, g2, at2);
+        }
+        self.stats.max_open = self.stats.max_open.max(self.heap.len());
     }
 }
 
@@ -445,6 +594,7 @@ impl Search {
                 recs: Vec::new(),
                 times: Vec::new(),
                 heap: RadixHeap::new(),
+                dial: DialQueue::new(),
                 generation: 0,
                 cells: Vec::new(),
                 cell_generation: 0,
@@ -508,6 +658,7 @@ impl Search {
             self.labels.generation = 1;
         }
         self.labels.heap.clear();
+        self.labels.dial.clear();
         self.amax.clear();
         let d = self.rules.moves.len();
         self.amax
@@ -527,6 +678,12 @@ impl Search {
                 l.cell_generation = 1 << CellRec::GENERATION_SHIFT;
             }
             l.quantum = self.rules.table.quantum_nmi();
+            // F rises by at most twice the longest move over the least F
+            // taken out (H is consistent; and a quantum or two of its
+            // rounding): buckets of a 32nd of the shortest move or finer.
+            let quanta = (0..d).map(|i| self.rules.table.step(i).quanta);
+            let (least, most) = quanta.fold((u64::MAX, 0), |(a, b), q| (a.min(q), b.max(q)));
+            l.dial.set_span(2 * most + 4, least / 32);
         }
         self.col_row = ColRow::new(self.rules.grid.cols);
         self.labels.to_goal = (!self.dijkstra).then(|| self.rules.goal_distance());
@@ -566,7 +723,7 @@ impl Search {
 
     /// Number of entries on the open list (stale ones included).
     pub fn open_len(&self) -> usize {
-        self.labels.heap.len()
+        self.labels.heap.len() + self.labels.dial.len()
     }
 
     /// How many states each cell has (headings times slots); the states of
@@ -673,20 +830,23 @@ impl Search {
             }
             Status::Running => {}
         }
+        if self.compact() {
+            return match self.labels.plain().pop(self.rules.goal) {
+                Popped::Open(cell, g) => {
+                    self.expand_plain(cell, cell, g);
+                    Step::Expanded(&self.last)
+                }
+                Popped::Goal(cell) => {
+                    self.status = Status::Found(cell);
+                    Step::Found
+                }
+                Popped::Empty => {
+                    self.status = Status::Exhausted;
+                    Step::Exhausted
+                }
+            };
+        }
         while let Some((_, state)) = self.labels.heap.pop_bits() {
-            if self.compact() {
-                let r = self.labels.cells[state as usize];
-                if r & CellRec::CLOSED != 0 {
-                    continue; // an entry of a cell expanded already
-                }
-                if state == self.rules.goal {
-                    self.status = Status::Found(state);
-                    return Step::Found;
-                }
-                self.labels.cells[state as usize] = r | CellRec::CLOSED;
-                self.expand_plain(state, state, r >> CellRec::G_SHIFT);
-                return Step::Expanded(&self.last);
-            }
             let r = self.labels.recs[state as usize];
             if r.stamp & 1 == 1 {
                 continue; // an entry of a state expanded already
@@ -809,59 +969,59 @@ impl Search {
     /// moves. Costs are in whole quanta of the move table (`g` too), so
     /// the labels are compared and the open list ordered by integers.
     fn expand_plain(&mut self, state: StateId, cell: CellId, g: u64) {
+        if !self.record {
+            let grid = PlainGrid::of(&self.rules, self.col_row);
+            self.labels.plain().expand(&grid, cell, g, state == START);
+            return;
+        }
         let g_nmi = self.labels.nmi(g);
-        let (c, r) = self.begin_expansion(state, cell, g_nmi, f64::NAN);
+        self.begin_expansion(state, cell, g_nmi, f64::NAN);
         let Search {
             rules,
             labels,
             last,
-            record,
+            col_row,
             ..
         } = self;
-        let grid = rules.grid;
-        let table = &*rules.table;
-        let inside = table.inside_mask(c, r, grid.cols, grid.rows);
-        let masks = rules.static_obstacles().masks(cell);
-        let restricted = masks as u32 & inside;
-        let weather = (masks >> 32) as u32 & inside & !restricted;
+        let grid = PlainGrid::of(rules, *col_row);
+        let (at, inside, restricted, weather) = grid.judge(cell);
         labels.stats.rejected[Rule::Restricted as usize] += ones(restricted);
         labels.stats.rejected[Rule::Weather as usize] += ones(weather);
-        let move_to = |dir: usize| {
-            let step = table.step(dir);
-            let to = (cell as isize + step.id_delta) as CellId;
-            let at = (c as i64 + step.dx as i64, r as i64 + step.dy as i64);
-            (to, g + step.quanta, at)
-        };
-        let from = |dir: usize| {
-            if state == START {
-                CellRec::FROM_START
+        let mut plain = labels.plain();
+        for dir in bits(inside) {
+            let (to, from, g2, at2) = grid.move_to(cell, at, dir, g, state == START);
+            let outcome = if restricted >> dir & 1 == 1 {
+                Outcome::Rejected(Rule::Restricted)
+            } else if weather >> dir & 1 == 1 {
+                Outcome::Rejected(Rule::Weather)
             } else {
-                dir as u64 + 1
-            }
-        };
-        if *record {
-            for dir in bits(inside) {
-                let (to, g2, at) = move_to(dir);
-                let outcome = if restricted >> dir & 1 == 1 {
-                    Outcome::Rejected(Rule::Restricted)
-                } else if weather >> dir & 1 == 1 {
-                    Outcome::Rejected(Rule::Weather)
-                } else {
-                    labels.relax_cell(to, from(dir), g2, at)
-                };
-                last.successors.push(Successor {
-                    dir: dir as u8,
-                    to,
-                    outcome,
-                });
-            }
-        } else {
-            for dir in bits(inside & !restricted & !weather) {
-                let (to, g2, at) = move_to(dir);
-                labels.relax_cell(to, from(dir), g2, at);
-            }
+                plain.relax(to, from, g2, at2)
+            };
+            last.successors.push(Successor {
+                dir: dir as u8,
+                to,
+                outcome,
+            });
         }
         labels.end();
+    }
+
+    /// [`Search::step`] to the end in a plain search by cells, without
+    /// recording: one loop over [`PlainLabels::pop`] and
+    /// [`PlainLabels::expand`], which `step` runs one at a time, so that
+    /// what they read stays in registers from one expansion to the next.
+    fn run_plain(&mut self) {
+        debug_assert!(self.compact() && !self.record && self.status == Status::Running);
+        let goal = self.rules.goal;
+        let grid = PlainGrid::of(&self.rules, self.col_row);
+        let mut plain = self.labels.plain();
+        self.status = loop {
+            match plain.pop(goal) {
+                Popped::Open(cell, g) => plain.expand(&grid, cell, g, false),
+                Popped::Goal(cell) => break Status::Found(cell),
+                Popped::Empty => break Status::Exhausted,
+            }
+        };
     }
 
     /// Runs the search to the end: the route, if there is one. It is
@@ -880,6 +1040,12 @@ impl Search {
             if !matches!(self.status, Status::Found(_)) {
                 let rules = self.rules.clone();
                 self.reset(rules).expect("the same query fitted before");
+            }
+        }
+        if self.compact() {
+            // The start (or the first step), then the rest in one loop.
+            if let Step::Expanded(_) = self.step() {
+                self.run_plain();
             }
         }
         while let Step::Expanded(_) = self.step() {}
@@ -1079,6 +1245,76 @@ mod tests {
         assert!(came_round >= 2, "the generations wrapped twice");
         reused.reset(north).unwrap();
         assert_eq!(run(&mut reused), want_north);
+    }
+
+    /// Plain rules on a 48 x 48 grid of 2 nmi cells, a fifth of them
+    /// restricted (by a fixed seed), with `neighborhood` moves.
+    fn scattered(neighborhood: u32, seed: u64) -> Rules {
+        let mut x = seed | 1;
+        let mut cells = Vec::new();
+        for r in 0..48 {
+            for c in 0..48 {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                if x.is_multiple_of(5) && (c, r) != (1, 1) && (c, r) != (46, 40) {
+                    cells.push(format!("[{c}, {r}]"));
+                }
+            }
+        }
+        let text = format!(
+            "name = \"scattered\"\n[grid]\ncols = 48\nrows = 48\ncell_nmi = 2.0\n\
+             [aircraft]\nstart = [3.0, 3.0]\ngoal = [93.0, 81.0]\nspeed_kt = 450.0\n\
+             [limits]\namax_deg = 180.0\n[cost]\nturn_weight = 0.0\ndeviation_weight = 0.0\n\
+             [search]\nneighborhood = {neighborhood}\n[[restricted]]\nname = \"scatter\"\ncells = [{}]\n",
+            cells.join(", ")
+        );
+        let s = crate::scenario::Scenario::from_toml("scattered", &text).unwrap();
+        Rules::for_scenario(&s)
+    }
+
+    #[test]
+    fn running_a_plain_search_is_stepping_it_to_the_end() {
+        // `run` loops over the plain search's pop and expansion without
+        // recording; `step` records each move. Both, and any mix of them,
+        // must expand the same cells in the same order: the same route,
+        // cost and counts.
+        let outcome = |s: &Search| {
+            let route = s.route().map(|r| (r.cells, r.cost));
+            let st = s.stats();
+            (route, st.expanded, st.pushed, st.rejected, st.max_open)
+        };
+        let mut queries = vec![walled((0, 39), (12, 39)), walled((3, 2), (3, 30))];
+        for n in [8, 16, 32] {
+            for seed in [7, 0x9e37_79b9_7f4a_7c15] {
+                queries.push(scattered(n, seed));
+            }
+        }
+        for rules in queries {
+            for dijkstra in [false, true] {
+                let search = || {
+                    let mut s = Search::new(rules.clone(), dijkstra).unwrap();
+                    s.set_jump_points(false);
+                    assert!(s.plain, "plain rules");
+                    s
+                };
+                let mut ran = search();
+                ran.run();
+                let want = outcome(&ran);
+                assert!(want.0.is_some(), "a route");
+                let mut stepped = search();
+                while let Step::Expanded(_) = stepped.step() {}
+                assert_eq!(outcome(&stepped), want, "stepped, dijkstra {dijkstra}");
+                for k in [1, 2, 17] {
+                    let mut mixed = search();
+                    for _ in 0..k {
+                        mixed.step();
+                    }
+                    mixed.run();
+                    assert_eq!(outcome(&mixed), want, "{k} steps then run");
+                }
+            }
+        }
     }
 
     #[test]
