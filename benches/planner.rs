@@ -25,7 +25,7 @@ use pathfinding::prelude::astar;
 use skyroute::movingai::{self, Query, Runner};
 use skyroute::rules::Rules;
 use skyroute::scenario::Scenario;
-use skyroute::search::Search;
+use skyroute::search::{JumpPoints, Search};
 use std::cell::Cell;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -185,10 +185,21 @@ fn movingai_bench(c: &mut Criterion, map: &str, every: usize) {
     }) / n;
     let name = format!("movingai/{map} ({} q)", queries.len());
     report(&name, "pathfinding", t_peer, theirs as f64 / n as f64, None);
+    runner.set_jump_points(JumpPoints::Auto);
+    let plans = if runner.search().will_jump() {
+        "skyroute JPS"
+    } else {
+        "skyroute A*"
+    };
+    println!("{name:<30} plans use {plans}");
     let mut g = c.benchmark_group(format!("movingai/{map}"));
     g.sample_size(10);
     for (who, jump) in [("skyroute A*", false), ("skyroute JPS", true)] {
-        runner.set_jump_points(jump);
+        runner.set_jump_points(if jump {
+            JumpPoints::On
+        } else {
+            JumpPoints::Off
+        });
         let mut ours = 0u64;
         for q in &queries {
             let r = runner.run(q).expect("query fits the map");

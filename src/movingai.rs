@@ -18,7 +18,7 @@ use crate::geometry::{Shape, v2};
 use crate::moves::Neighborhood;
 use crate::rules::Rules;
 use crate::scenario::{Aircraft, CostWeights, Limits, MAX_GRID_SIDE, Scenario, SearchSettings};
-use crate::search::{Search, SetupError};
+use crate::search::{JumpPoints, Search, SetupError};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -596,10 +596,11 @@ impl Runner {
     }
 
     /// The search, as left by the last query (its route, stats, ...).
-    /// Allows or forbids jump point search (on by default, as in every
-    /// plan; the benchmarks time the plain search too).
-    pub fn set_jump_points(&mut self, on: bool) {
-        self.search.set_jump_points(on);
+    /// When jump point search is used ([`JumpPoints::Auto`] by default,
+    /// as in every plan; the benchmarks time the plain search and jump
+    /// points apart).
+    pub fn set_jump_points(&mut self, when: JumpPoints) {
+        self.search.set_jump_points(when);
     }
 
     pub fn search(&self) -> &Search {
@@ -708,7 +709,7 @@ pub struct ScenRun {
     /// The scenario file, as named in reports.
     pub scen: String,
     pub dijkstra: bool,
-    /// Whether jump point search was allowed.
+    /// Whether the queries were searched by jump points.
     pub jump_points: bool,
     pub results: Vec<QueryResult>,
     pub summary: Summary,
@@ -752,7 +753,7 @@ pub fn run_queries<'a>(
     Ok(ScenRun {
         scen: scen.to_string(),
         dijkstra: runner.is_dijkstra(),
-        jump_points: runner.search().jump_points_allowed(),
+        jump_points: runner.search().will_jump(),
         results,
         summary,
     })
@@ -766,9 +767,10 @@ pub struct RunOptions {
     /// Run every `every`-th query (the first, the `every + 1`-th, ...); 1 =
     /// all.
     pub every: usize,
-    /// Allow jump point search (as every plan does); `false` runs the plain
-    /// search, expansion by expansion.
-    pub jump_points: bool,
+    /// When to search by jump points ([`JumpPoints::Auto`], as every plan
+    /// does); [`JumpPoints::Off`] runs the plain search, expansion by
+    /// expansion.
+    pub jump_points: JumpPoints,
 }
 
 impl Default for RunOptions {
@@ -776,7 +778,7 @@ impl Default for RunOptions {
         RunOptions {
             dijkstra: false,
             every: 1,
-            jump_points: true,
+            jump_points: JumpPoints::Auto,
         }
     }
 }
@@ -826,9 +828,14 @@ pub struct MovingAiArgs {
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
     pub every: u64,
     /// Search state by state, without jump point search (which the planner
-    /// otherwise uses on such maps: same lengths, far fewer expansions).
-    #[arg(long)]
+    /// otherwise uses on maps open enough that it pays: same lengths, far
+    /// fewer expansions).
+    #[arg(long, conflicts_with = "jump_points")]
     pub no_jump_points: bool,
+    /// Search by jump points even where the map is too cluttered for them
+    /// to pay.
+    #[arg(long)]
+    pub jump_points: bool,
     /// Print every query's result.
     #[arg(long)]
     pub verbose: bool,
@@ -869,7 +876,11 @@ pub fn run_cli(args: &MovingAiArgs) -> ExitCode {
     let opts = RunOptions {
         dijkstra: args.dijkstra,
         every: args.every as usize,
-        jump_points: !args.no_jump_points,
+        jump_points: match (args.no_jump_points, args.jump_points) {
+            (true, _) => JumpPoints::Off,
+            (false, true) => JumpPoints::On,
+            (false, false) => JumpPoints::Auto,
+        },
     };
     let run = match run_scen(&scen, map.as_deref(), opts) {
         Ok(r) => r,

@@ -550,6 +550,21 @@ impl PlainLabels<'_> {
     }
 }
 
+/// Whether [`Search::run`] searches by jump points where they are exact
+/// ([`Search::can_jump`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum JumpPoints {
+    /// Never: always the plain search, state by state.
+    Off,
+    /// Where they pay ([`crate::jump::JumpBits::pays`]): on grids open
+    /// enough that they are faster than the plain search. What every plan
+    /// does.
+    #[default]
+    Auto,
+    /// Wherever they are exact.
+    On,
+}
+
 /// An A* search, stepped one expansion at a time, with buffers that are
 /// reused by [`Search::reset`].
 pub struct Search {
@@ -573,8 +588,8 @@ pub struct Search {
     /// the obstacle masks, and cost their lengths, exact multiples of the
     /// move table's quantum (so that the states are `CellRec`s).
     plain: bool,
-    /// Whether `run` may use jump point search where it is exact.
-    jump_points: bool,
+    /// Whether `run` uses jump point search where it is exact.
+    jump_points: JumpPoints,
     /// Whether this query is being searched by jump points (its parents
     /// are then jump points, and routes are filled in between them).
     jumping: bool,
@@ -608,7 +623,7 @@ impl Search {
             record: true,
             plain: false,
             col_row: ColRow::new(rules.grid.cols),
-            jump_points: true,
+            jump_points: JumpPoints::Auto,
             jumping: false,
             jump_dirs: Vec::with_capacity(8),
         };
@@ -1028,13 +1043,13 @@ impl Search {
     /// [`Search::step`] in a loop, without recording each move's outcome.
     ///
     /// Where it is exact (8 directions, plain rules ([`Rules::is_plain`]),
-    /// obstacles all cells) it searches by jump points
-    /// ([`crate::jump`]): the same least cost with far fewer expansions.
-    /// Should that find no route, the plain search runs too, so that the
-    /// counts of rejected moves say why.
+    /// obstacles all cells) and pays ([`JumpPoints`]) it searches by jump
+    /// points ([`crate::jump`]): the same least cost with far fewer
+    /// expansions. Should that find no route, the plain search runs too,
+    /// so that the counts of rejected moves say why.
     pub fn run(&mut self) -> Option<Route> {
         self.record = false;
-        if self.status == Status::NotStarted && self.jump_points && self.can_jump() {
+        if self.status == Status::NotStarted && self.will_jump() {
             self.jumping = true;
             while let Step::Expanded(_) = self.step() {}
             if !matches!(self.status, Status::Found(_)) {
@@ -1053,15 +1068,29 @@ impl Search {
         self.route()
     }
 
-    /// Allows or forbids jump point search in [`Search::run`] (allowed by
-    /// default; the benchmarks compare both).
-    pub fn set_jump_points(&mut self, on: bool) {
-        self.jump_points = on;
+    /// When [`Search::run`] searches by jump points ([`JumpPoints::Auto`]
+    /// by default; the benchmarks compare the plain search and jump
+    /// points).
+    pub fn set_jump_points(&mut self, when: JumpPoints) {
+        self.jump_points = when;
     }
 
-    /// Whether [`Search::run`] may use jump point search.
-    pub fn jump_points_allowed(&self) -> bool {
+    /// When [`Search::run`] searches by jump points.
+    pub fn jump_points(&self) -> JumpPoints {
         self.jump_points
+    }
+
+    /// Whether [`Search::run`] searches this query by jump points: where
+    /// they are exact ([`Search::can_jump`]) and allowed, and, for
+    /// [`JumpPoints::Auto`], where the grid is open enough that they pay
+    /// ([`crate::jump::JumpBits::pays`]).
+    pub fn will_jump(&self) -> bool {
+        self.can_jump()
+            && match self.jump_points {
+                JumpPoints::Off => false,
+                JumpPoints::On => true,
+                JumpPoints::Auto => self.rules.static_obstacles().jump_bits().pays(),
+            }
     }
 
     /// Whether jump point search gives this query's optimum.
@@ -1217,7 +1246,7 @@ mod tests {
         let south = walled((30, 5), (32, 6));
         let fresh = |rules: &Rules| {
             let mut s = Search::new(rules.clone(), false).unwrap();
-            s.set_jump_points(false);
+            s.set_jump_points(JumpPoints::Off);
             let route = s.run().expect("a route");
             (route.cells, route.cost, s.stats().expanded)
         };
@@ -1228,7 +1257,7 @@ mod tests {
         };
         let (want_north, want_south) = (fresh(&north), fresh(&south));
         let mut reused = Search::new(north.clone(), false).unwrap();
-        reused.set_jump_points(false);
+        reused.set_jump_points(JumpPoints::Off);
         assert_eq!(run(&mut reused), want_north);
         let first = reused.labels.cell_generation;
         let mut came_round = 0;
@@ -1294,7 +1323,7 @@ mod tests {
             for dijkstra in [false, true] {
                 let search = || {
                     let mut s = Search::new(rules.clone(), dijkstra).unwrap();
-                    s.set_jump_points(false);
+                    s.set_jump_points(JumpPoints::Off);
                     assert!(s.plain, "plain rules");
                     s
                 };

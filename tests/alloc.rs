@@ -4,7 +4,7 @@
 
 use skyroute::rules::Rules;
 use skyroute::scenario::{CASE1_TOML, Scenario};
-use skyroute::search::{Search, Step};
+use skyroute::search::{JumpPoints, Search, Step};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -100,8 +100,12 @@ fn plans_allocate_only_their_routes_once_the_buffers_exist() {
     let rules = Rules::for_scenario(&s);
     for jump in [true, false] {
         let mut search = Search::new(rules.clone(), false).unwrap();
-        search.set_jump_points(jump);
-        assert!(search.can_jump());
+        search.set_jump_points(if jump {
+            JumpPoints::On
+        } else {
+            JumpPoints::Off
+        });
+        assert_eq!(search.will_jump(), jump);
         let first = search.run().expect("a route");
         search.reset(rules.clone()).unwrap();
         let before = allocs();

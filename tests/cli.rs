@@ -244,6 +244,31 @@ fn movingai_takes_map_and_scenario_as_the_issue_writes_them() {
 }
 
 #[test]
+fn movingai_searches_by_jump_points_where_they_pay_unless_told() {
+    let map = "../shared/movingai/random512-25-0.map";
+    for (flag, algo) in [
+        (None, "(A*)"),
+        (Some("--jump-points"), "(A* by jump points)"),
+        (Some("--no-jump-points"), "(A*)"),
+    ] {
+        let mut args = vec!["movingai", map, "--every", "25"];
+        args.extend(flag);
+        let out = skyroute(&args);
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {stdout}");
+        assert!(
+            stdout.contains(&format!(
+                "random512-25-0.map.scen {algo}: 4 queries, 0 mismatches"
+            )),
+            "{args:?}: {stdout}"
+        );
+    }
+    let out = skyroute(&["movingai", map, "--jump-points", "--no-jump-points"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot be used with"));
+}
+
+#[test]
 fn movingai_refuses_two_maps_and_names_a_missing_file() {
     let out = skyroute(&[
         "movingai",

@@ -5,7 +5,7 @@
 use proptest::prelude::*;
 use skyroute::rules::Rules;
 use skyroute::scenario::Scenario;
-use skyroute::search::Search;
+use skyroute::search::{JumpPoints, Search};
 
 fn scenario(
     cols: u32,
@@ -58,9 +58,10 @@ fn same_as_plain(
     };
     let rules = Rules::for_scenario(&sc);
     let mut plain = Search::new(rules.clone(), false).unwrap();
-    plain.set_jump_points(false);
+    plain.set_jump_points(JumpPoints::Off);
     let mut jumping = Search::new(rules.clone(), false).unwrap();
-    prop_assert!(jumping.can_jump());
+    jumping.set_jump_points(JumpPoints::On);
+    prop_assert!(jumping.will_jump());
     let a = plain.run();
     let b = jumping.run();
     prop_assert_eq!(a.is_some(), b.is_some());
@@ -143,4 +144,44 @@ fn jumping_is_off_where_it_would_not_be_exact() {
             .unwrap()
             .can_jump()
     );
+}
+
+#[test]
+fn plans_jump_only_where_enough_cells_are_open() {
+    // A cell is open when it and its eight neighbours are free (the grid's
+    // edge is not): an empty 10 x 10 grid has its 8 x 8 inner cells open.
+    let empty = scenario(10, 10, &[false; 100], (0, 0), (9, 9)).unwrap();
+    let search = Search::new(Rules::for_scenario(&empty), false).unwrap();
+    let bits = search.rules().static_obstacles().jump_bits();
+    assert_eq!(bits.open_share(), 0.64);
+    assert!(bits.pays() && search.will_jump());
+    // Every third cell of every third row blocked: 11 of 100 cells, and no
+    // free cell open but the few beyond the last blocked row and column.
+    let dotted: Vec<bool> = (0..100).map(|i| i % 3 == 1 && i / 10 % 3 == 1).collect();
+    let sc = scenario(10, 10, &dotted, (0, 0), (9, 9)).unwrap();
+    let mut search = Search::new(Rules::for_scenario(&sc), false).unwrap();
+    let share = search.rules().static_obstacles().jump_bits().open_share();
+    assert!(share < skyroute::jump::OPEN_SHARE_TO_JUMP, "{share}");
+    assert!(
+        search.can_jump() && !search.will_jump(),
+        "exact, but not worth it"
+    );
+    // Auto searches it as Off does, On by jump points: the same least
+    // cost, by other expansions.
+    let mut outcome = |when| {
+        search.set_jump_points(when);
+        let will = search.will_jump();
+        search.reset(Rules::for_scenario(&sc)).unwrap();
+        let route = search.run().expect("a route");
+        (will, route.cost, search.stats().expanded)
+    };
+    let (auto, off, on) = (
+        outcome(JumpPoints::Auto),
+        outcome(JumpPoints::Off),
+        outcome(JumpPoints::On),
+    );
+    assert_eq!(auto, off);
+    assert!(!off.0 && on.0);
+    assert_eq!(on.1, off.1);
+    assert_ne!(on.2, off.2);
 }

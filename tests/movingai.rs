@@ -4,6 +4,7 @@
 use skyroute::movingai::{
     self, Query, RunOptions, Runner, ScenRun, load_map, load_scen, run_queries, run_scen,
 };
+use skyroute::search::JumpPoints;
 use std::path::{Path, PathBuf};
 
 fn data() -> PathBuf {
@@ -16,8 +17,9 @@ fn data() -> PathBuf {
     d
 }
 
-/// Runs the queries of `name` that `keep` keeps, as plans do (jump point
-/// search); fails listing every mismatch.
+/// Runs the queries of `name` that `keep` keeps by jump point search (on
+/// every map, also where plans search state by state); fails listing
+/// every mismatch.
 fn check(name: &str, dijkstra: bool, keep: impl Fn(usize, &Query) -> bool) -> ScenRun {
     check_with(name, dijkstra, true, keep)
 }
@@ -41,7 +43,11 @@ fn check_with(
         .collect();
     assert!(!chosen.is_empty(), "{name}: no query chosen");
     let mut runner = Runner::new(&map, dijkstra).unwrap();
-    runner.set_jump_points(jump_points);
+    runner.set_jump_points(if jump_points {
+        JumpPoints::On
+    } else {
+        JumpPoints::Off
+    });
     let run = run_queries(&mut runner, &scen.display().to_string(), chosen).unwrap();
     let algo = if dijkstra { "Dijkstra" } else { "A*" };
     let by = if jump_points { " by jump points" } else { "" };
@@ -93,6 +99,35 @@ fn maze512_every_query_is_optimal() {
 fn brc202d_every_query_is_optimal() {
     let run = check("brc202d", false, |_, _| true);
     assert_eq!(run.summary.queries, 2550);
+}
+
+#[test]
+fn plans_jump_on_every_map_but_the_cluttered_one() {
+    // Jump points pay where enough free cells are open (their eight
+    // neighbours free); random512-25-0 has a tenth of them, the others
+    // half or more.
+    for (name, jumps) in [
+        ("arena", true),
+        ("rmtst01", true),
+        ("random512-25-0", false),
+        ("brc202d", true),
+        ("maze512-4-0", true),
+    ] {
+        let map = load_map(&data().join(format!("{name}.map"))).unwrap();
+        let runner = Runner::new(&map, false).unwrap();
+        let share = runner
+            .search()
+            .rules()
+            .static_obstacles()
+            .jump_bits()
+            .open_share();
+        assert_eq!(
+            runner.search().will_jump(),
+            jumps,
+            "{name}: open share {share}"
+        );
+        assert!(runner.search().can_jump(), "{name}: jump points are exact");
+    }
 }
 
 /// The plain search, state by state, where plans would jump: samples of
