@@ -9,7 +9,7 @@
 //! - [`moves`]: the 8/16/32 move directions and their cell footprints;
 //! - [`rules`]: the rules a move must obey and the cost of a route;
 //! - [`search`]: the A* stepper over (cell, heading, time slot) states;
-//! - [`queue`]: its open list, a radix heap;
+//! - [`queue`]: its open lists, a radix heap and Dial's buckets;
 //! - [`jump`]: jump point search, for the plain 8-direction case;
 //! - [`plan`]: one-shot planning and why there is no route;
 //! - [`simulation`]: flying a route and replanning on forecast updates;

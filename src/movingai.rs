@@ -595,7 +595,6 @@ impl Runner {
         self.search.is_dijkstra()
     }
 
-    /// The search, as left by the last query (its route, stats, ...).
     /// When jump point search is used ([`JumpPoints::Auto`] by default,
     /// as in every plan; the benchmarks time the plain search and jump
     /// points apart).
@@ -603,6 +602,7 @@ impl Runner {
         self.search.set_jump_points(when);
     }
 
+    /// The search, as left by the last query (its route, stats, ...).
     pub fn search(&self) -> &Search {
         &self.search
     }
@@ -709,7 +709,9 @@ pub struct ScenRun {
     /// The scenario file, as named in reports.
     pub scen: String,
     pub dijkstra: bool,
-    /// Whether the queries were searched by jump points.
+    /// Whether the queries were searched by jump points (a query that
+    /// finds no route so is searched again state by state, for the counts
+    /// of rejected moves).
     pub jump_points: bool,
     pub results: Vec<QueryResult>,
     pub summary: Summary,

@@ -77,7 +77,8 @@ const SHORT: usize = 32;
 
 /// An item in a binary heap beside the buckets (a radix heap's, pushed
 /// into bucket 0 above its least key; a [`DialQueue`]'s, beyond its ring):
-/// least key first and, among equal keys, the last pushed.
+/// least key first and, among equal keys, the greatest `seq` (the last
+/// pushed, for a `seq` that counts pushes).
 #[derive(Clone, Copy, Debug)]
 struct Late<T> {
     key: u64,
@@ -328,9 +329,15 @@ impl<T: Copy> RadixHeap<T> {
 /// The current bucket, the one of the least key, is sorted by key when it
 /// becomes current (descending, stably: least key last and, among equal
 /// keys, the last pushed), and pushes into it keep it so. A key beyond the
-/// ring waits in a binary heap until the ring reaches it, and a key below
-/// the current bucket joins it, in order: the order is exact for any keys,
-/// and fast for those of a consistent heuristic.
+/// ring waits in a binary heap until the ring reaches it (so do the first
+/// keys after [`DialQueue::clear`]: the ring starts at the least of them,
+/// when the first is taken out), and a key below the current bucket joins
+/// it, in order. The order is exact for any keys, among equal keys the
+/// last pushed first; it is fast where keys stay within the span above the
+/// least taken out, as a consistent heuristic's do. (The ring never moves
+/// to a key pushed: moved to the first key of a search, whose later keys
+/// can be lower, it would put them all into the current bucket, one
+/// insertion each.)
 #[derive(Clone, Debug)]
 pub struct DialQueue<T> {
     /// The ring: bucket `b & mask` holds the keys `k` with `k >> shift ==
@@ -381,9 +388,9 @@ impl<T: Copy> DialQueue<T> {
         // The span, and a bucket either side for the rounding.
         let n = (span >> self.shift)
             .saturating_add(2)
+            .min(1 << 20)
             .next_power_of_two()
             .max(64);
-        let n = n.min(1 << 20);
         self.mask = n - 1;
         self.buckets.resize_with(n as usize, Vec::new);
         self.buckets.truncate(n as usize);
@@ -416,11 +423,8 @@ impl<T: Copy> DialQueue<T> {
     #[inline(always)]
     pub fn push(&mut self, k: u64, item: T) {
         let b = k >> self.shift;
-        if self.len == 0 {
-            self.current = b; // anywhere, so that it is in the ring
-        }
         self.len += 1;
-        if b.wrapping_sub(self.current).wrapping_sub(1) < self.mask {
+        if b > self.current && b - self.current <= self.mask {
             // Within the ring, after the current bucket.
             let i = (b & self.mask) as usize;
             self.buckets[i].push((k, item));
@@ -435,9 +439,13 @@ impl<T: Copy> DialQueue<T> {
                 _ => cur.push((k, item)),
             }
         } else {
+            // Among equal keys the far heap takes out the greatest `seq`
+            // first: here the earliest pushed, so that they reach their
+            // bucket in the order pushed (and its stable sort puts the last
+            // pushed on top).
             self.far.push(Late {
                 key: k,
-                seq: self.seq,
+                seq: u64::MAX - self.seq,
                 item,
             });
             self.seq += 1;
@@ -659,10 +667,12 @@ mod tests {
         assert_eq!(h.pop(), None);
     }
 
-    /// Pops of a [`DialQueue`] against a sorted reference, for any keys:
-    /// within the span above the last taken out (the fast case), beyond it
-    /// (the far heap), and below it (the current bucket).
-    fn dial_against_reference(span: u64, width: u64, seed: u64, spread: u64) {
+    /// Pops of a [`DialQueue`] against a sorted reference, items and all
+    /// (among equal keys the last pushed first), for any keys: within the
+    /// span above the last taken out (the fast case), beyond it (the far
+    /// heap), at the edges of the ring's buckets, below the last (the
+    /// current bucket), from `base` up; drained now and then.
+    fn dial_against_reference(span: u64, width: u64, seed: u64, spread: u64, base: u64) {
         let mut x = seed | 1;
         let mut rand = move || {
             x ^= x << 13;
@@ -672,34 +682,38 @@ mod tests {
         };
         let mut q = DialQueue::new();
         q.set_span(span, width);
+        let w = (q.mask + 1) << q.shift; // the keys the ring covers
         // (key, item), the least key last and among equal keys the last
         // pushed: the reference order.
         let mut reference: Vec<(u64, u32)> = Vec::new();
-        let mut last = 0u64;
+        let mut last = base;
         for i in 0..20_000u32 {
             let r = rand();
-            let k = match r % 8 {
+            let k = match r % 10 {
                 0 => last.saturating_sub(r >> 40 & 1023), // below the last
-                1 => last + (r >> 8) % (spread * 4 + 1),  // far too
+                1 => last.saturating_add((r >> 8) % (spread * 4 + 1)), // far too
                 2 => last,
-                _ => last + (r >> 8) % (spread + 1),
+                3 => (last >> q.shift << q.shift).saturating_add(w - (r >> 8) % 2), // the ring's end
+                4 => last.saturating_add((r >> 8) % 3),                             // ties
+                _ => last.saturating_add((r >> 8) % (spread + 1)),
             };
             q.push(k, i);
-            let at = reference.partition_point(|&(x, _)| x > k);
+            let at = reference.partition_point(|&(x, _)| x >= k);
             reference.insert(at, (k, i));
             assert_eq!(q.len(), reference.len());
-            if rand() % 5 < 3 {
-                let want = reference.pop().expect("not empty");
+            let drain = r % 4000 == 7;
+            while rand() % 5 < 3 || drain && !reference.is_empty() {
+                let Some(want) = reference.pop() else { break };
                 let got = q.pop().expect("not empty");
                 assert_eq!(
-                    got.0, want.0,
-                    "span {span}, width {width}: key {got:?}, want {want:?}"
+                    got, want,
+                    "span {span}, width {width}, base {base}, push {i}"
                 );
                 last = got.0;
             }
         }
         while let Some(want) = reference.pop() {
-            assert_eq!(q.pop().map(|x| x.0), Some(want.0));
+            assert_eq!(q.pop(), Some(want));
         }
         assert!(q.is_empty() && q.pop().is_none());
     }
@@ -709,16 +723,61 @@ mod tests {
         for (span, width, spread) in [
             (1000, 16, 1000),
             (1000, 16, 100),
+            (1000, 31, 5000),
             (64, 1, 64),
             (64, 1, 1000),
             (3, 1, 10),
+            (0, 0, 10),
             (1 << 40, 1 << 30, 1 << 40),
             (1 << 40, 1 << 30, 1 << 36),
         ] {
-            for seed in [1, 0x2545_f491_4f6c_dd1d, 0xdead_beef] {
-                dial_against_reference(span, width, seed, spread);
+            for base in [0, 12_345, 1 << 49, 1 << 62] {
+                for seed in [1, 0x2545_f491_4f6c_dd1d] {
+                    dial_against_reference(span, width, seed, spread, base);
+                }
             }
         }
+    }
+
+    #[test]
+    fn dial_queue_orders_extreme_keys_and_spans() {
+        let mut q = DialQueue::new();
+        q.set_span(10, 1);
+        q.push(u64::MAX, 'a');
+        q.push(0, 'b');
+        q.push(u64::MAX - 1, 'c');
+        assert_eq!(q.pop(), Some((0, 'b')));
+        assert_eq!(q.pop(), Some((u64::MAX - 1, 'c')));
+        q.push(1, 'd'); // below the current bucket
+        assert_eq!(q.pop(), Some((1, 'd')));
+        assert_eq!(q.pop(), Some((u64::MAX, 'a')));
+        let mut q = DialQueue::new();
+        q.set_span(u64::MAX, 1); // capped at 2^20 buckets
+        assert_eq!(q.mask + 1, 1 << 20);
+        q.push(5, 1);
+        assert_eq!(q.pop(), Some((5, 1)));
+    }
+
+    #[test]
+    fn dial_queue_keeps_its_ring_at_the_least_key_not_the_first() {
+        // The first key pushed is above the others (as the first move of a
+        // search away from the goal is): the ring must start at the least,
+        // not put the rest into one bucket, an insertion each.
+        let mut q = DialQueue::new();
+        q.set_span(100, 1);
+        q.push(60, 0u32);
+        for i in 1..1000u32 {
+            q.push(10 + (i % 40) as u64, i);
+        }
+        assert_eq!(q.pop().map(|x| x.0), Some(10));
+        let current = q.buckets[(q.current & q.mask) as usize].len();
+        assert!(current < 30, "{current} items in the current bucket");
+        // And emptied mid-way, it stays where the last key taken out was.
+        while q.pop().is_some() {}
+        q.push(90, 1);
+        q.push(70, 2);
+        assert_eq!(q.pop(), Some((70, 2)));
+        assert_eq!(q.buckets[(q.current & q.mask) as usize].len(), 0);
     }
 
     #[test]

@@ -155,13 +155,14 @@ fn plans_jump_only_where_enough_cells_are_open() {
     let bits = search.rules().static_obstacles().jump_bits();
     assert_eq!(bits.open_share(), 0.64);
     assert!(bits.pays() && search.will_jump());
-    // Every third cell of every third row blocked: 11 of 100 cells, and no
-    // free cell open but the few beyond the last blocked row and column.
+    // Every third cell of every third row blocked (12 of 100 cells): every
+    // free cell has a blocked neighbour, or the edge; none is open.
     let dotted: Vec<bool> = (0..100).map(|i| i % 3 == 1 && i / 10 % 3 == 1).collect();
     let sc = scenario(10, 10, &dotted, (0, 0), (9, 9)).unwrap();
     let mut search = Search::new(Rules::for_scenario(&sc), false).unwrap();
     let share = search.rules().static_obstacles().jump_bits().open_share();
-    assert!(share < skyroute::jump::OPEN_SHARE_TO_JUMP, "{share}");
+    assert_eq!(share, 0.0);
+    assert!(share < skyroute::jump::OPEN_SHARE_TO_JUMP);
     assert!(
         search.can_jump() && !search.will_jump(),
         "exact, but not worth it"

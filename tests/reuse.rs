@@ -1,0 +1,202 @@
+//! One `Search` reused across hundreds of mixed queries (plain and not, 8,
+//! 16 and 32 directions, cells from 1e-250 to 1e250 nmi, start on the goal,
+//! A* and Dijkstra; more than the 255 generations of the plain search's
+//! cell records): each answer, with its counts, is a fresh search's and a
+//! stepped search's, whatever steps came before `run`; plans that may jump
+//! give the same cost; A* and Dijkstra agree.
+
+use skyroute::rules::Rules;
+use skyroute::scenario::Scenario;
+use skyroute::search::{JumpPoints, Search, Step};
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> u64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        self.0
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Q {
+    cols: u32,
+    rows: u32,
+    cell: f64,
+    n: u32,
+    density: u64, // per 100
+    weather: bool,
+    turn: bool,
+    seed: u64,
+}
+
+fn rules_of(q: Q, rng: &mut Rng) -> Option<Rules> {
+    let mut x = Rng(q.seed | 1);
+    let total = q.cols * q.rows;
+    let s = (rng.next() % total as u64) as u32;
+    let g = if rng.next().is_multiple_of(10) {
+        s
+    } else {
+        (rng.next() % total as u64) as u32
+    };
+    let mut blocked = Vec::new();
+    let mut wx = Vec::new();
+    for i in 0..total {
+        let v = x.next() % 100;
+        if i == s || i == g {
+            continue;
+        }
+        if v < q.density {
+            if q.weather && v.is_multiple_of(3) {
+                wx.push(format!("[{}, {}]", i % q.cols, i / q.cols));
+            } else {
+                blocked.push(format!("[{}, {}]", i % q.cols, i / q.cols));
+            }
+        }
+    }
+    let mut text = format!(
+        "name = \"r\"\n[grid]\ncols = {}\nrows = {}\ncell_nmi = {:e}\n\
+         [aircraft]\nstart = [{:e}, {:e}]\ngoal = [{:e}, {:e}]\nspeed_kt = 450.0\n\
+         [limits]\namax_deg = 180.0\n[cost]\nturn_weight = {}\ndeviation_weight = 0.0\n\
+         [search]\nneighborhood = {}\n",
+        q.cols,
+        q.rows,
+        q.cell,
+        ((s % q.cols) as f64 + 0.5) * q.cell,
+        ((s / q.cols) as f64 + 0.5) * q.cell,
+        ((g % q.cols) as f64 + 0.5) * q.cell,
+        ((g / q.cols) as f64 + 0.5) * q.cell,
+        if q.turn { 0.01 } else { 0.0 },
+        q.n
+    );
+    if !blocked.is_empty() {
+        text += &format!(
+            "[[restricted]]\nname = \"b\"\ncells = [{}]\n",
+            blocked.join(", ")
+        );
+    }
+    if !wx.is_empty() {
+        text += &format!("[[weather]]\nname = \"w\"\ncells = [{}]\n", wx.join(", "));
+    }
+    let sc = Scenario::from_toml("r", &text).ok()?;
+    let mut rules = Rules::for_scenario(&sc);
+    rules.start = s;
+    rules.goal = g;
+    rules.reference = (sc.grid.centre(s), sc.grid.centre(g));
+    Some(rules)
+}
+
+type Out = (Option<(Vec<u32>, f64)>, u64, u64, [u64; 5], usize);
+
+fn outcome(s: &Search) -> Out {
+    let st = s.stats();
+    (
+        s.route().map(|r| (r.cells, r.cost)),
+        st.expanded,
+        st.pushed,
+        st.rejected,
+        st.max_open,
+    )
+}
+
+fn fresh(rules: &Rules, dijkstra: bool, jp: JumpPoints) -> Search {
+    let mut s = Search::new(rules.clone(), dijkstra).unwrap();
+    s.set_jump_points(jp);
+    s
+}
+
+#[test]
+fn a_reused_search_answers_as_a_fresh_one_and_as_stepping_it() {
+    let mut rng = Rng(0x1234_5678_9abc_def1);
+    let shapes = [
+        (1, 1),
+        (1, 9),
+        (9, 1),
+        (2, 2),
+        (5, 5),
+        (37, 23),
+        (64, 64),
+        (23, 41),
+    ];
+    let cells = [1e-3, 1.0, 7.3, 1e5, 1e-250, 1e250, 2.0f64.powi(-20)];
+    let tiny = Q {
+        cols: 3,
+        rows: 3,
+        cell: 1.0,
+        n: 8,
+        density: 0,
+        weather: false,
+        turn: false,
+        seed: 1,
+    };
+    let first = rules_of(tiny, &mut rng).unwrap();
+    // One reused search for A*, one for Dijkstra.
+    let mut reused = [false, true].map(|dijkstra| fresh(&first, dijkstra, JumpPoints::Off));
+    let mut plain_queries = 0;
+    let mut skipped = 0;
+    for i in 0..800 {
+        let (cols, rows) = shapes[(rng.next() % shapes.len() as u64) as usize];
+        let q = Q {
+            cols,
+            rows,
+            cell: cells[(rng.next() % cells.len() as u64) as usize],
+            n: [8, 16, 32][(rng.next() % 3) as usize],
+            density: [0, 10, 25, 40][(rng.next() % 4) as usize],
+            weather: rng.next().is_multiple_of(2),
+            turn: rng.next().is_multiple_of(5),
+            seed: rng.next(),
+        };
+        let Some(rules) = rules_of(q, &mut rng) else {
+            skipped += 1;
+            continue;
+        };
+        let mut costs = [None, None];
+        for (d, dijkstra) in [false, true].into_iter().enumerate() {
+            let r = &mut reused[d];
+            r.reset(rules.clone()).unwrap();
+            r.run();
+            let want = outcome(r);
+            let mut f = fresh(&rules, dijkstra, JumpPoints::Off);
+            f.run();
+            assert_eq!(
+                outcome(&f),
+                want,
+                "fresh vs reused, query {i} {q:?} dijkstra {dijkstra}"
+            );
+            let mut st = fresh(&rules, dijkstra, JumpPoints::Off);
+            while let Step::Expanded(_) = st.step() {}
+            assert_eq!(
+                outcome(&st),
+                want,
+                "stepped vs run, query {i} {q:?} dijkstra {dijkstra}"
+            );
+            let k = rng.next() % 20;
+            r.reset(rules.clone()).unwrap();
+            for _ in 0..k {
+                r.step();
+            }
+            r.run();
+            assert_eq!(outcome(r), want, "{k} steps then run, query {i} {q:?}");
+            // open_len after done is consistent with a fresh one
+            let mut a = fresh(&rules, dijkstra, JumpPoints::Auto);
+            let ra = a.run();
+            assert_eq!(
+                ra.map(|r| r.cost),
+                want.0.as_ref().map(|r| r.1),
+                "auto vs off, query {i} {q:?}"
+            );
+            costs[d] = Some(want.0.map(|r| r.1));
+        }
+        if rules.is_plain() {
+            plain_queries += 1;
+        }
+        if !q.turn {
+            assert_eq!(costs[0], costs[1], "A* vs Dijkstra cost, query {i} {q:?}");
+        }
+    }
+    // More plain queries than the cell records have generations, and few
+    // scenarios refused (a gate on a blocked cell).
+    assert!(plain_queries > 2 * 255, "{plain_queries} plain queries");
+    assert!(skipped < 100, "{skipped} skipped");
+}
