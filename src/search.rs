@@ -33,16 +33,16 @@
 //! [`Search::run`] runs it as one loop over the same pop and expansion
 //! that [`Search::step`] does one at a time.
 //!
-//! States live in one flat array indexed by
-//! `(cell * D + heading) * slots + slot`, 16 bytes each (cost, parent,
-//! generation stamp), plus the label times where time is kept; a plain
-//! search, whose states are cells, keeps them in 8 bytes each instead (`CellRec`: G in
-//! quanta, the move in, closed, an 8-bit generation), and does its
-//! arithmetic in whole quanta of the move table: G, H and the open list's
-//! F are integers. The arrays are allocated zeroed (the pages are only
-//! touched when used) and reused between queries: a generation counter
-//! marks which entries belong to the current query, so a new query clears
-//! nothing (the 8-byte records, once in 255 queries).
+//! States live in one flat array indexed by `(cell * D + heading) * slots +
+//! slot`, 16 bytes each (cost, parent, generation stamp), plus the label
+//! times where time is kept; a plain search, whose states are cells, keeps
+//! them in 8 bytes each instead (`CellRec`: G in quanta, the move in,
+//! closed, an 8-bit generation), and does its arithmetic in whole quanta of
+//! the move table: G, H and the open list's F are integers. The arrays are
+//! allocated zeroed (the pages are only touched when used) and reused
+//! between queries: a generation counter marks which entries belong to the
+//! current query, so a new query clears nothing (the 8-byte records, once
+//! in 255 queries).
 
 use crate::airspace::CellId;
 use crate::geometry::v2;
@@ -334,7 +334,7 @@ impl Labels {
     fn plain(&mut self) -> PlainLabels<'_> {
         PlainLabels {
             cells: &mut self.cells,
-            heap: &mut self.dial,
+            open: &mut self.dial,
             generation: self.cell_generation,
             to_goal: self.to_goal,
             stats: &mut self.stats,
@@ -404,7 +404,7 @@ impl Labels {
 /// [`Labels`] as a plain expansion relaxes them ([`Labels::plain`]).
 struct PlainLabels<'a> {
     cells: &'a mut [u64],
-    heap: &'a mut DialQueue<StateId>,
+    open: &'a mut DialQueue<StateId>,
     generation: u64,
     to_goal: Option<GoalDistance>,
     stats: &'a mut Stats,
@@ -505,7 +505,7 @@ impl PlainLabels<'_> {
         }
         self.cells[cell as usize] = g << CellRec::G_SHIFT | self.generation | from;
         let h = self.to_goal.map_or(0, |d| d.at_quanta(at.0, at.1));
-        self.heap.push(g + h, cell);
+        self.open.push(g + h, cell);
         self.stats.pushed += 1;
         if fresh {
             Outcome::Opened(cell)
@@ -518,7 +518,7 @@ impl PlainLabels<'_> {
     /// expanded already, and closes it unless it is the goal.
     #[inline(always)]
     fn pop(&mut self, goal: CellId) -> Popped {
-        while let Some((_, cell)) = self.heap.pop() {
+        while let Some((_, cell)) = self.open.pop() {
             let r = self.cells[cell as usize];
             if r & CellRec::CLOSED != 0 {
                 continue; // an entry of a cell expanded already
@@ -546,7 +546,7 @@ impl PlainLabels<'_> {
             let (to, from, g2, at2) = grid.move_to(cell, at, dir, g, start);
             self.relax(to, from, g2, at2);
         }
-        self.stats.max_open = self.stats.max_open.max(self.heap.len());
+        self.stats.max_open = self.stats.max_open.max(self.open.len());
     }
 }
 
