@@ -709,8 +709,8 @@ pub struct ScenRun {
     /// The scenario file, as named in reports.
     pub scen: String,
     pub dijkstra: bool,
-    /// Whether the queries were searched by jump points (a query that
-    /// finds no route so is searched again state by state, for the counts
+    /// Whether the queries were searched by jump points (a query where
+    /// they find no route is searched again state by state, for the counts
     /// of rejected moves).
     pub jump_points: bool,
     pub results: Vec<QueryResult>,
