@@ -28,14 +28,18 @@ impl Session {
         self.tmux(&["capture-pane", "-p", "-t", &self.0])
     }
 
-    /// Waits until the pane shows `what`, and returns the pane.
+    /// Waits until the pane shows `what` and has stopped changing (a frame
+    /// reaches tmux in pieces: the first may show before the rest is
+    /// drawn), and returns the pane.
     fn wait_for(&self, what: &str) -> String {
         let t = Instant::now();
+        let mut last = String::new();
         loop {
             let s = self.screen();
-            if s.contains(what) {
+            if s.contains(what) && s == last {
                 return s;
             }
+            last = s.clone();
             if t.elapsed() > Duration::from_secs(20) {
                 panic!("the pane never showed `{what}`; it shows:\n{s}");
             }
