@@ -112,6 +112,19 @@ pub enum Outcome {
     Rejected(Rule),
 }
 
+impl Outcome {
+    /// A label kept for `id`: opened if the state is `fresh` (new to this
+    /// query), else improved.
+    #[inline(always)]
+    fn kept(id: StateId, fresh: bool) -> Outcome {
+        if fresh {
+            Outcome::Opened(id)
+        } else {
+            Outcome::Improved(id)
+        }
+    }
+}
+
 /// One move considered from the expanded state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Successor {
@@ -345,11 +358,7 @@ impl Labels {
     #[inline(always)]
     fn opened(&mut self, id: StateId, fresh: bool) -> Outcome {
         self.stats.pushed += 1;
-        if fresh {
-            Outcome::Opened(id)
-        } else {
-            Outcome::Improved(id)
-        }
+        Outcome::kept(id, fresh)
     }
 
     /// A cost in quanta of the move table, nmi.
@@ -507,11 +516,7 @@ impl PlainLabels<'_> {
         let h = self.to_goal.map_or(0, |d| d.at_quanta(at.0, at.1));
         self.open.push(g + h, cell);
         self.stats.pushed += 1;
-        if fresh {
-            Outcome::Opened(cell)
-        } else {
-            Outcome::Improved(cell)
-        }
+        Outcome::kept(cell, fresh)
     }
 
     /// Takes the least F off the open list, skipping the entries of cells
