@@ -12,7 +12,9 @@
 //!   (cell, heading) states with the same successor function
 //!   (`Rules::check`) and costs (fixed-point, 1e9 per nmi).
 //! - `traffic/*`: one full replan of the paper's case 1, and of a 30 x 30
-//!   case with 20 crossing aircraft and moving weather, as a hotkey does.
+//!   case with 20 crossing aircraft and moving weather: the search alone,
+//!   and (`* hotkey`) all that the Amax hotkey does (new rules, the search
+//!   stepped to the end with its record, the plan).
 //! - `render/*`: one frame of the TUI at 120 x 40 into a TestBackend.
 //!
 //! Every benchmark first checks its answers (the optimal lengths, the same
@@ -354,6 +356,7 @@ fn crowded() -> Scenario {
 }
 
 fn traffic_all(c: &mut Criterion) {
+    use skyroute::ui::app::{Action, App, update};
     let case1 = Scenario::from_toml("case1", skyroute::scenario::CASE1_TOML).unwrap();
     for (name, s) in [("traffic/case1", case1), ("traffic/20-aircraft", crowded())] {
         let rules = Rules::for_scenario(&s);
@@ -371,6 +374,23 @@ fn traffic_all(c: &mut Criterion) {
                 black_box(search.run())
             })
         });
+        // What a hotkey does: Amax up (and, the next time, down again)
+        // through `update`, which rebuilds the rules and replans by
+        // stepping the search to the end, recording every expansion.
+        let hotkey = format!("{name} hotkey");
+        let mut app = App::new(s, None).expect("app");
+        let mut up = true;
+        let mut press = || {
+            update(&mut app, Action::Amax(if up { 5.0 } else { -5.0 }));
+            up = !up;
+            app.search.stats().expanded
+        };
+        let exp = press() + press();
+        let t = median(21, || {
+            press();
+        });
+        report(&hotkey, "skyroute", t, exp as f64 / 2.0, None);
+        c.bench_function(&hotkey, |b| b.iter(&mut press));
     }
 }
 

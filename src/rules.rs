@@ -485,14 +485,52 @@ impl Rules {
         traffic: &[Traffic],
         neighborhood: Neighborhood,
     ) -> Rules {
-        let grid = s.grid;
         let moves = Arc::new(Moves::new(neighborhood));
         let obstacles = Arc::new(StaticObstacles::compile(
-            &grid,
+            &s.grid,
             &moves,
             s.restricted.iter().map(|a| &a.shape),
             weather.iter().filter(|w| !w.is_moving()),
         ));
+        let table = Arc::new(MoveTable::new(&s.grid, &moves));
+        Rules::assemble(s, (moves, table, obstacles), weather, traffic)
+    }
+
+    /// [`Rules::for_scenario`] of `s`, given the rules `known` of the
+    /// scenario `known_s` (by [`Rules::for_scenario`]): where `s` has the
+    /// same grid, neighbourhood, static areas and static weather, it
+    /// shares their compiled moves and obstacles instead of compiling them
+    /// again. A hotkey that changes a limit replans so. The rules are the
+    /// same either way.
+    pub fn for_scenario_after(s: &Scenario, (known_s, known): (&Scenario, &Rules)) -> Rules {
+        fn statics(x: &Scenario) -> impl Iterator<Item = &Weather> {
+            x.weather.iter().filter(|w| !w.is_moving())
+        }
+        let same = s.grid == known_s.grid
+            && s.search.neighborhood == known_s.search.neighborhood
+            && known.moves.neighborhood == s.search.neighborhood
+            && known.grid == s.grid
+            && s.restricted == known_s.restricted
+            && statics(s).eq(statics(known_s));
+        if !same {
+            return Rules::for_scenario(s);
+        }
+        let compiled = (
+            known.moves.clone(),
+            known.table.clone(),
+            known.obstacles.clone(),
+        );
+        Rules::assemble(s, compiled, &s.weather, &s.traffic)
+    }
+
+    /// The rules of `s` with compiled moves, move table and obstacles.
+    fn assemble(
+        s: &Scenario,
+        (moves, table, obstacles): (Arc<Moves>, Arc<MoveTable>, Arc<StaticObstacles>),
+        weather: &[Weather],
+        traffic: &[Traffic],
+    ) -> Rules {
+        let grid = s.grid;
         let moving_weather: Arc<[_]> = weather
             .iter()
             .filter(|w| w.is_moving())
@@ -507,7 +545,7 @@ impl Rules {
         });
         Rules {
             grid,
-            table: Arc::new(MoveTable::new(&grid, &moves)),
+            table,
             moves,
             obstacles,
             moving_weather,

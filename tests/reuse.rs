@@ -200,3 +200,72 @@ fn a_reused_search_answers_as_a_fresh_one_and_as_stepping_it() {
     assert!(plain_queries > 2 * 255, "{plain_queries} plain queries");
     assert!(skipped < 100, "{skipped} skipped");
 }
+
+/// The plan of `rules` by a fresh search: route cells, cost bits and
+/// expansions.
+fn plan_of(rules: &Rules) -> (Option<(Vec<u32>, u64)>, u64) {
+    let mut search = Search::new(rules.clone(), false).expect("fits");
+    let route = search.run().map(|r| (r.cells, r.cost.to_bits()));
+    (route, search.stats().expanded)
+}
+
+#[test]
+fn rules_after_a_change_share_the_compiled_airspace_only_where_it_is_the_same() {
+    use skyroute::geometry::{Shape, v2};
+    use skyroute::moves::Neighborhood;
+    let s0 = Scenario::from_toml("case1", skyroute::scenario::CASE1_TOML).expect("case 1");
+    let known = Rules::for_scenario(&s0);
+    type Change = fn(&mut Scenario);
+    let same: [(&str, Change); 6] = [
+        ("none", |_| {}),
+        ("amax", |s| s.limits.amax_deg = 60.0),
+        ("dmax", |s| s.limits.dmax_nmi = Some(12.0)),
+        ("separation", |s| s.limits.separation_nmi = 8.0),
+        ("start", |s| s.aircraft.start = v2(1.0, 33.0)),
+        ("moving weather", |s| {
+            s.weather[0].velocity_kt = v2(0.0, -30.0)
+        }),
+    ];
+    let other: [(&str, Change); 5] = [
+        ("area moved", |s| {
+            s.restricted[0].shape = Shape::Circle {
+                center: v2(8.0, 8.0),
+                radius: 3.0,
+            }
+        }),
+        ("area removed", |s| {
+            s.restricted.pop();
+        }),
+        ("weather stopped", |s| {
+            s.weather[0].velocity_kt = v2(0.0, 0.0)
+        }),
+        ("neighbourhood", |s| {
+            s.search.neighborhood = Neighborhood::N32
+        }),
+        ("grid", |s| s.grid.cell_nmi = 2.5),
+    ];
+    for (shares, changes) in [(true, &same[..]), (false, &other[..])] {
+        for (name, change) in changes {
+            let mut s = s0.clone();
+            change(&mut s);
+            let fresh = Rules::for_scenario(&s);
+            let after = Rules::for_scenario_after(&s, (&s0, &known));
+            let shared = std::ptr::eq(after.static_obstacles(), known.static_obstacles());
+            assert_eq!(shared, shares, "{name}: shares the compiled airspace");
+            assert_eq!(
+                std::sync::Arc::ptr_eq(&after.table, &known.table),
+                shares,
+                "{name}"
+            );
+            assert_eq!(
+                plan_of(&after),
+                plan_of(&fresh),
+                "{name}: plans as fresh rules"
+            );
+            if !shares {
+                // The change matters: the old airspace would plan otherwise.
+                assert_ne!(plan_of(&fresh), plan_of(&known), "{name} changes the plan");
+            }
+        }
+    }
+}

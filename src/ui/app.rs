@@ -212,10 +212,15 @@ impl App {
     /// Replans with the scenario as it is: the stepping search is run to
     /// the end, recording what it rejected where.
     pub fn replan(&mut self, why: &str) {
-        let rules = Rules::for_scenario(&self.scenario);
+        let rules = Rules::for_scenario_after(&self.scenario, (&self.scenario, &self.rules));
+        self.replan_with(rules, why);
+    }
+
+    /// Replans with `rules`, the rules of the scenario as it is.
+    fn replan_with(&mut self, rules: Rules, why: &str) {
         if let Err(e) = Search::states_needed(&rules) {
-            // Callers check with `fits` first; this keeps the state whole
-            // if one does not.
+            // Callers check with `rules_for` first; this keeps the state
+            // whole if one does not.
             self.message = Some(e.to_string());
             return;
         }
@@ -325,20 +330,26 @@ impl App {
     fn set_limit(&mut self, why: String, f: impl FnOnce(&mut Scenario)) {
         let mut s = self.scenario.clone();
         f(&mut s);
-        if s.limits != self.scenario.limits && self.fits(&s) {
+        if s.limits == self.scenario.limits {
+            return;
+        }
+        if let Some(rules) = self.rules_for(&s) {
             self.scenario = s;
-            self.replan(&why);
+            self.replan_with(rules, &why);
         }
     }
 
-    /// Whether the planner can search a scenario (its state space fits);
-    /// if not, says why and the caller keeps what it has.
-    fn fits(&mut self, s: &Scenario) -> bool {
-        match Search::states_needed(&Rules::for_scenario(s)) {
-            Ok(_) => true,
+    /// The rules of a scenario that is to replace the current one, if the
+    /// planner can search it (its state space fits); if not, says why and
+    /// the caller keeps what it has. What the two scenarios share of the
+    /// airspace is not compiled again ([`Rules::for_scenario_after`]).
+    fn rules_for(&mut self, s: &Scenario) -> Option<Rules> {
+        let rules = Rules::for_scenario_after(s, (&self.scenario, &self.rules));
+        match Search::states_needed(&rules) {
+            Ok(_) => Some(rules),
             Err(e) => {
                 self.message = Some(format!("{e} (kept the current scenario)"));
-                false
+                None
             }
         }
     }
@@ -672,9 +683,9 @@ pub fn update(app: &mut App, action: Action) {
 impl App {
     /// Replaces the scenario (a new file, a random one) and replans.
     pub fn load_scenario(&mut self, s: Scenario, why: &str) {
-        if !self.fits(&s) {
+        let Some(rules) = self.rules_for(&s) else {
             return;
-        }
+        };
         self.notes = vec![CellNote::default(); s.grid.cell_count()];
         let start = s.grid.cell_at(s.aircraft.start).unwrap_or(0);
         self.cursor = s.grid.col_row(start);
@@ -684,18 +695,19 @@ impl App {
         };
         self.scenario = s;
         self.ghost = None;
-        self.replan(why);
+        self.replan_with(rules, why);
     }
 
     /// Takes an edited scenario if it is valid (re-read through the file
     /// format, so the same checks apply), else says why and keeps the old.
     fn try_scenario(&mut self, s: Scenario, why: &str) {
         match Scenario::from_toml("edit", &s.to_toml()) {
-            Ok(s) if self.fits(&s) => {
-                self.scenario = s;
-                self.replan(why);
+            Ok(s) => {
+                if let Some(rules) = self.rules_for(&s) {
+                    self.scenario = s;
+                    self.replan_with(rules, why);
+                }
             }
-            Ok(_) => {}
             Err(e) => self.message = Some(format!("not applied: {}", e.message)),
         }
     }
