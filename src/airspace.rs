@@ -171,8 +171,23 @@ impl Weather {
     /// that length - radius` from the shape grown by its margin.
     #[inline]
     pub fn may_touch(&self, bound: &WeatherBound, a: Vec2, ta: f64, b: Vec2, tb: f64) -> bool {
+        self.may_touch_from(bound, a, ta, (b - a).norm(), tb)
+    }
+
+    /// [`Weather::may_touch`] for every move from `a` at `ta` no longer
+    /// than `len` that ends by `tb` (the cull grows with both, so false
+    /// here is false for each of them).
+    #[inline]
+    pub fn may_touch_from(
+        &self,
+        bound: &WeatherBound,
+        a: Vec2,
+        ta: f64,
+        len: f64,
+        tb: f64,
+    ) -> bool {
         let a_own = self.in_own_frame(a, ta);
-        let reach = bound.radius + TOUCH_EPS + (b - a).norm() + bound.speed_nmi_s * (tb - ta).abs();
+        let reach = bound.radius + TOUCH_EPS + len + bound.speed_nmi_s * (tb - ta).abs();
         let scale = a.amax() + a_own.amax() + bound.scale_nmi;
         !certainly_beyond(a_own - bound.centre, reach, scale)
     }
@@ -364,6 +379,22 @@ impl Traffic {
         b: Vec2,
         tb: f64,
     ) -> bool {
+        self.may_come_within_from(bound, sep, a, ta, (b - a).norm(), tb)
+    }
+
+    /// [`Traffic::may_come_within`] for every move from `a` at `ta` no
+    /// longer than `len` that ends by `tb` (the cull grows with both, so
+    /// false here is false for each of them).
+    #[inline]
+    pub fn may_come_within_from(
+        &self,
+        bound: &TrafficBound,
+        sep: f64,
+        a: Vec2,
+        ta: f64,
+        len: f64,
+        tb: f64,
+    ) -> bool {
         let other = match &self.motion {
             Motion::Linear {
                 position,
@@ -381,7 +412,7 @@ impl Traffic {
                     .expect("a time of the track's life")
             }
         };
-        let reach = sep + (b - a).norm() + bound.max_speed_nmi_s * (tb - ta).abs();
+        let reach = sep + len + bound.max_speed_nmi_s * (tb - ta).abs();
         let scale = a.amax() + bound.scale_nmi;
         !certainly_beyond(a - other, reach, scale)
     }

@@ -344,6 +344,8 @@ pub struct MoveTable {
     /// The power of two that lengths are multiples of, nmi (see above).
     quantum_nmi: f64,
     cell_nmi: f64,
+    /// The longest step's length, nmi.
+    longest_nmi: f64,
 }
 
 impl MoveTable {
@@ -357,6 +359,7 @@ impl MoveTable {
             reach: 0,
             quantum_nmi: length_quantum(grid, longest),
             cell_nmi: grid.cell_nmi,
+            longest_nmi: 0.0,
         };
         for i in 0..moves.len() {
             let m = &moves.moves[i];
@@ -369,8 +372,14 @@ impl MoveTable {
                 quanta: t.quanta(length_nmi),
             };
             t.reach = t.reach.max(m.dx.unsigned_abs()).max(m.dy.unsigned_abs());
+            t.longest_nmi = t.longest_nmi.max(length_nmi);
         }
         t
+    }
+
+    /// The longest step's length, nmi.
+    pub fn longest_nmi(&self) -> f64 {
+        self.longest_nmi
     }
 
     /// The power of two that the lengths are multiples of, nmi (0 where
@@ -442,6 +451,34 @@ pub struct MoveCost {
     pub deviation_nmi: f64,
     /// The move's share of the route cost.
     pub cost: f64,
+}
+
+/// A move to judge: `dir` from `cell`, leaving its centre `a` at time `t`
+/// for the centre `b` of its target, reached at `tb` (`t + length /
+/// speed`, as [`Rules::check`] computes it).
+#[derive(Clone, Copy, Debug)]
+pub struct Leg {
+    pub cell: CellId,
+    pub dir: usize,
+    pub a: Vec2,
+    pub t: f64,
+    pub b: Vec2,
+    pub tb: f64,
+}
+
+/// The moving weather and other aircraft that a move from one point at one
+/// time may meet ([`Rules::nearby`]), by their indices.
+#[derive(Clone, Debug, Default)]
+pub struct Nearby {
+    weather: Vec<u32>,
+    traffic: Vec<u32>,
+}
+
+impl Nearby {
+    /// Whether nothing that moves is near.
+    pub fn is_empty(&self) -> bool {
+        self.weather.is_empty() && self.traffic.is_empty()
+    }
 }
 
 /// The rules and cost of one planning query.
@@ -706,7 +743,16 @@ impl Rules {
         if turn_deg > self.limits.amax_deg + LIMIT_EPS {
             return Err(Rule::Amax);
         }
-        self.check_after_turn(cell, a, dir, b, t, turn_deg)
+        let tb = t + self.table.step(dir).length_nmi / self.speed_nmi_s();
+        let leg = Leg {
+            cell,
+            dir,
+            a,
+            t,
+            b,
+            tb,
+        };
+        self.check_after_turn(&leg, turn_deg, None)
     }
 
     /// The turn the rules judge for move `dir` after `incoming`: the turn,
@@ -731,17 +777,24 @@ impl Rules {
 
     /// The rest of [`Rules::check_at`] for a move whose turn, `turn_deg`
     /// (from [`Rules::turn_judged`]), is within Amax: Dmax, the static
-    /// areas, weather and separation, and the cost.
+    /// areas, weather and separation, and the cost. `near` is
+    /// [`Rules::nearby`] at `a` and `t`, or `None` to test everything that
+    /// moves; the verdict is the same.
     #[inline(always)]
     pub fn check_after_turn(
         &self,
-        cell: CellId,
-        a: Vec2,
-        dir: usize,
-        b: Vec2,
-        t: f64,
+        leg: &Leg,
         turn_deg: f64,
+        near: Option<&Nearby>,
     ) -> Result<MoveCost, Rule> {
+        let Leg {
+            cell,
+            dir,
+            a,
+            t,
+            b,
+            tb,
+        } = *leg;
         let deviation_nmi = if self.deviation_matters() {
             point_segment_distance(b, self.reference.0, self.reference.1)
         } else {
@@ -757,19 +810,18 @@ impl Rules {
         }
         let length_nmi = self.table.step(dir).length_nmi;
         if self.time.is_some() {
-            let tb = t + length_nmi / self.speed_nmi_s();
-            if self.moving_weather.iter().any(|(w, bound)| {
-                w.may_touch(bound, a, t, b, tb) && w.clearance(a, t, b, tb) <= TOUCH_EPS
-            }) {
-                return Err(Rule::Weather);
-            }
-            let sep = self.limits.separation_nmi;
-            if self.traffic.iter().any(|(x, bound)| {
-                x.may_come_within(bound, sep, a, t, b, tb)
-                    && x.closest_approach(a, t, b, tb)
-                        .is_some_and(|(dist, _)| dist < sep)
-            }) {
-                return Err(Rule::Separation);
+            let (weather, traffic) = (&self.moving_weather, &self.traffic);
+            match near {
+                None => self.moving_verdict(a, t, b, tb, weather.iter(), traffic.iter())?,
+                Some(n) if n.is_empty() => {}
+                Some(n) => self.moving_verdict(
+                    a,
+                    t,
+                    b,
+                    tb,
+                    n.weather.iter().map(|&i| &weather[i as usize]),
+                    n.traffic.iter().map(|&i| &traffic[i as usize]),
+                )?,
             }
         }
         let cost = length_nmi
@@ -781,6 +833,65 @@ impl Rules {
             deviation_nmi,
             cost,
         })
+    }
+
+    /// The verdict of the moving weather and traffic given on the move
+    /// from `a` at `t` to `b` at `tb`: weather first, then separation.
+    #[inline(always)]
+    fn moving_verdict<'a>(
+        &self,
+        a: Vec2,
+        t: f64,
+        b: Vec2,
+        tb: f64,
+        mut weather: impl Iterator<Item = &'a (Weather, WeatherBound)>,
+        mut traffic: impl Iterator<Item = &'a (Traffic, TrafficBound)>,
+    ) -> Result<(), Rule> {
+        if weather.any(|(w, bound)| {
+            w.may_touch(bound, a, t, b, tb) && w.clearance(a, t, b, tb) <= TOUCH_EPS
+        }) {
+            return Err(Rule::Weather);
+        }
+        let sep = self.limits.separation_nmi;
+        if traffic.any(|(x, bound)| {
+            x.may_come_within(bound, sep, a, t, b, tb)
+                && x.closest_approach(a, t, b, tb)
+                    .is_some_and(|(dist, _)| dist < sep)
+        }) {
+            return Err(Rule::Separation);
+        }
+        Ok(())
+    }
+
+    /// Which moving weather and other aircraft some move from `a` (a cell
+    /// centre) at time `t` may meet, into `near`: the others are certainly
+    /// out of reach of every move from there, which
+    /// [`Rules::check_after_turn`] then skips. The search asks once per
+    /// expansion instead of testing each of its moves against everything
+    /// that moves.
+    pub fn nearby(&self, a: Vec2, t: f64, near: &mut Nearby) {
+        near.weather.clear();
+        near.traffic.clear();
+        if self.time.is_none() {
+            return;
+        }
+        // Bounds of every move's length and arrival time as the moves'
+        // own tests compute them (`|b - a|` from rounded centres, `t +
+        // length / speed`): the culls grow with both.
+        let longest = self.table.longest_nmi();
+        let len = longest * (1.0 + 1e-9) + 1e-9 * (a.amax() + longest);
+        let tb = t + longest / self.speed_nmi_s();
+        for (i, (w, bound)) in self.moving_weather.iter().enumerate() {
+            if w.may_touch_from(bound, a, t, len, tb) {
+                near.weather.push(i as u32);
+            }
+        }
+        let sep = self.limits.separation_nmi;
+        for (i, (x, bound)) in self.traffic.iter().enumerate() {
+            if x.may_come_within_from(bound, sep, a, t, len, tb) {
+                near.traffic.push(i as u32);
+            }
+        }
     }
 
     /// Checks standing at the start at `t0`, for a route of no moves (start
@@ -1081,6 +1192,8 @@ mod tests {
     #[test]
     fn culled_verdicts_are_the_exact_verdicts() {
         let mut rejected = [0u32; Rule::ALL.len()];
+        let mut near = Nearby::default();
+        let (mut left_out, mut tested) = (0, 0);
         for seed in 1..=4 {
             let spec = RandomSpec {
                 seed,
@@ -1103,16 +1216,30 @@ mod tests {
                         };
                         let (a, b) = (rules.grid.centre(cell), rules.grid.centre(to));
                         for t in [0.0, 97.0, 233.5, 401.0] {
-                            let got = rules.check_after_turn(cell, a, dir, b, t, 0.0).err();
                             let tb = t + rules.table.step(dir).length_nmi / rules.speed_nmi_s();
+                            let leg = Leg {
+                                cell,
+                                dir,
+                                a,
+                                t,
+                                b,
+                                tb,
+                            };
+                            let got = rules.check_after_turn(&leg, 0.0, None).err();
+                            rules.nearby(a, t, &mut near);
+                            let by_near = rules.check_after_turn(&leg, 0.0, Some(&near)).err();
                             let want = match rules.static_obstacles().blocks(cell, dir) {
                                 Some(rule) => Some(rule),
                                 None => exact_verdict(&rules, a, t, b, tb),
                             };
                             assert_eq!(got, want, "seed {seed} cell {cell} dir {dir} t {t}");
+                            assert_eq!(by_near, want, "nearby: seed {seed} cell {cell} dir {dir}");
                             if let Some(rule) = got {
                                 rejected[rule as usize] += 1;
                             }
+                            let all = rules.traffic().len() + rules.moving_weather().len();
+                            left_out += all - near.weather.len() - near.traffic.len();
+                            tested += all;
                         }
                     }
                 }
@@ -1121,5 +1248,7 @@ mod tests {
         // The comparison saw both kinds of rejection, and clear moves.
         assert!(rejected[Rule::Weather as usize] > 100);
         assert!(rejected[Rule::Separation as usize] > 100);
+        // `nearby` leaves most of what moves out, yet no verdict changes.
+        assert!(left_out * 2 > tested, "{left_out} of {tested}");
     }
 }

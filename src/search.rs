@@ -47,7 +47,7 @@
 use crate::airspace::CellId;
 use crate::geometry::v2;
 use crate::queue::{DialQueue, RadixHeap};
-use crate::rules::{GoalDistance, MoveTable, Rule, Rules, StaticObstacles};
+use crate::rules::{GoalDistance, Leg, MAX_MOVES, MoveTable, Nearby, Rule, Rules, StaticObstacles};
 
 /// An index into the state array, or [`START`].
 pub type StateId = u32;
@@ -600,6 +600,10 @@ pub struct Search {
     jumping: bool,
     /// Scratch for the jump directions of one expansion.
     jump_dirs: Vec<(i64, i64)>,
+    /// Scratch for what moves near one expansion ([`Rules::nearby`]).
+    near: Nearby,
+    /// Seconds to fly each move, `length / speed` (timed queries).
+    leg_s: [f64; MAX_MOVES],
 }
 
 impl Search {
@@ -631,6 +635,8 @@ impl Search {
             jump_points: JumpPoints::Auto,
             jumping: false,
             jump_dirs: Vec::with_capacity(8),
+            near: Nearby::default(),
+            leg_s: [0.0; MAX_MOVES],
         };
         s.reset(rules)?;
         Ok(s)
@@ -683,6 +689,10 @@ impl Search {
         let d = self.rules.moves.len();
         self.amax
             .extend((0..=d).map(|h| self.rules.amax_mask((h < d).then_some(h))));
+        let speed = self.rules.speed_nmi_s();
+        for (dir, leg) in self.leg_s.iter_mut().enumerate().take(d) {
+            *leg = self.rules.table.step(dir).length_nmi / speed;
+        }
         // Plain rules keep neither headings nor time slots.
         self.plain = self.rules.is_plain() && self.rules.table.quantum_nmi() > 0.0;
         debug_assert!(!self.plain || (headings == 1 && slots == 1));
@@ -910,6 +920,8 @@ impl Search {
             amax,
             last,
             record,
+            near,
+            leg_s,
             ..
         } = self;
         let (headings, slots, record) = (*headings, *slots, *record);
@@ -920,7 +932,6 @@ impl Search {
         let incoming = if state == START { None } else { heading };
         let within_amax = amax[incoming.unwrap_or(amax.len() - 1)];
         let timed = rules.time;
-        let speed = rules.speed_nmi_s();
         // For the time slot (see `Rules::earliest_arrival`).
         let start_centre = rules.grid.centre(rules.start);
         let inv_step = timed.map_or(0.0, |ts| 1.0 / ts.step_s);
@@ -928,6 +939,7 @@ impl Search {
         let cell_nmi = rules.grid.cell_nmi;
         let a = v2((c as f64 + 0.5) * cell_nmi, (r as f64 + 0.5) * cell_nmi);
         let inside = table.inside_mask(c, r, rules.grid.cols, rules.grid.rows);
+        rules.nearby(a, t, near);
         labels.stats.rejected[Rule::Amax as usize] += ones(inside & !within_amax);
         // Moves beyond Amax are only visited to record them.
         let moves = if record { inside } else { inside & within_amax };
@@ -935,13 +947,23 @@ impl Search {
             let step = table.step(dir);
             let (nc, nr) = (c as i64 + step.dx as i64, r as i64 + step.dy as i64);
             let to = (cell as isize + step.id_delta) as CellId;
+            // Where time is kept, the arrival (as `Rules::check` has it).
+            let tb = t + leg_s[dir];
             let checked = if within_amax >> dir & 1 == 0 {
                 Err(Rule::Amax)
             } else {
                 let b = v2((nc as f64 + 0.5) * cell_nmi, (nr as f64 + 0.5) * cell_nmi);
                 let turn = rules.turn_judged(incoming, dir);
+                let leg = Leg {
+                    cell,
+                    dir,
+                    a,
+                    t,
+                    b,
+                    tb,
+                };
                 rules
-                    .check_after_turn(cell, a, dir, b, t, turn)
+                    .check_after_turn(&leg, turn, Some(near))
                     .map(|m| (m, b))
             };
             let outcome = match checked {
@@ -954,7 +976,7 @@ impl Search {
                     let heading2 = if headings > 1 { dir } else { 0 };
                     let (t2, slot) = match timed {
                         Some(ts) => {
-                            let t2 = t + m.length_nmi / speed;
+                            let t2 = tb;
                             let t_lb = rules.earliest_arrival_from(start_centre, b);
                             let rel = (t2 - t_lb) * inv_step;
                             let slot = (rel.max(0.0) as usize).min(ts.slots as usize - 1);
