@@ -127,6 +127,32 @@ fn snapshot_ascii_and_inspector() {
 }
 
 /// The cells of a buffer showing a glyph, with their foreground colours.
+#[test]
+fn the_inspector_notes_what_a_replan_rejected_however_it_ran() {
+    // `a` replans outside the inspector (the search run, nothing noted),
+    // `b` inside it (stepped, noting each rejection).
+    let (mut a, mut b) = (app("case1.toml"), app("case1.toml"));
+    update(&mut b, Action::ToggleInspect);
+    for x in [&mut a, &mut b] {
+        update(x, Action::Amax(-10.0));
+        update(x, Action::Separation(1.0));
+    }
+    assert!(!a.notes_current && b.notes_current);
+    update(&mut a, Action::ToggleInspect);
+    assert!(a.notes_current);
+    assert_eq!(a.steps, b.steps);
+    assert_eq!(a.steps, a.search.stats().expanded);
+    assert_eq!(a.notes, b.notes);
+    let rejected: u32 = a.notes.iter().flat_map(|n| n.rejected).sum();
+    assert!(rejected > 1000, "{rejected}");
+    assert_eq!(frame(&a, 120, 40), frame(&b, 120, 40));
+    // Stepping notes as it goes, wherever the replan ran.
+    update(&mut a, Action::ToggleInspect);
+    update(&mut a, Action::Amax(5.0));
+    update(&mut a, Action::Step);
+    assert!(a.notes_current && a.steps == 1);
+}
+
 fn colours_of(t: &Terminal<TestBackend>, glyph: char) -> Vec<Color> {
     let buf = t.backend().buffer();
     buf.content()

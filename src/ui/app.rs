@@ -8,7 +8,7 @@ use crate::plan::{Plan, Relaxations, relaxations};
 use crate::random::{RandomSpec, random_scenario};
 use crate::rules::{Rule, Rules};
 use crate::scenario::Scenario;
-use crate::search::{Outcome, Search, Step};
+use crate::search::{JumpPoints, Outcome, Search, Step};
 use crate::simulation::Simulator;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -137,7 +137,12 @@ pub struct App {
     pub search: Search,
     /// Expansions made by the stepping search so far.
     pub steps: u64,
+    /// What the search has rejected where, for the inspector. A replan
+    /// outside the inspector runs the search without noting (the cheaper
+    /// way); the inspector then notes it again ([`App::ensure_notes`]).
     pub notes: Vec<CellNote>,
+    /// Whether `notes` are those of the search as far as it has run.
+    pub notes_current: bool,
     /// The latest finished plan, and the one before it (drawn as a ghost).
     pub plan: PlanView,
     pub ghost: Option<PlanView>,
@@ -170,7 +175,9 @@ impl App {
     /// A new app on a scenario, planned at once.
     pub fn new(scenario: Scenario, source: Option<PathBuf>) -> Result<App, String> {
         let rules = Rules::for_scenario(&scenario);
-        let search = Search::new(rules.clone(), false).map_err(|e| e.to_string())?;
+        let mut search = Search::new(rules.clone(), false).map_err(|e| e.to_string())?;
+        // The map shows what a step shows: every state A* expands.
+        search.set_jump_points(JumpPoints::Off);
         let n = scenario.grid.cell_count();
         let start = scenario.grid.cell_at(scenario.aircraft.start).unwrap_or(0);
         let save_path = source
@@ -188,6 +195,7 @@ impl App {
             search,
             steps: 0,
             notes: vec![CellNote::default(); n],
+            notes_current: true,
             plan: empty_plan(),
             ghost: None,
             animating: false,
@@ -232,8 +240,14 @@ impl App {
             self.message = Some(e);
             return;
         }
-        while !self.search.is_done() {
-            self.step_once();
+        if self.mode == Mode::Inspect {
+            self.step_to_end();
+        } else {
+            // The same search as stepping it to the end (see
+            // `Search::run`), without a record of each expansion.
+            self.search.run();
+            self.steps = self.search.stats().expanded;
+            self.notes_current = false;
         }
         let plan = Plan::of_search(&self.search, t.elapsed());
         let relax = match plan.route {
@@ -257,7 +271,28 @@ impl App {
             .map_err(|e| e.to_string())?;
         self.steps = 0;
         self.notes.iter_mut().for_each(|n| *n = CellNote::default());
+        self.notes_current = true;
         Ok(())
+    }
+
+    /// Steps the search to its end, noting rejections.
+    fn step_to_end(&mut self) {
+        while !self.search.is_done() {
+            self.step_once();
+        }
+    }
+
+    /// Makes `notes` those of the search as far as it has run, stepping it
+    /// again from the start if a replan ran it without noting.
+    pub fn ensure_notes(&mut self) {
+        if self.notes_current {
+            return;
+        }
+        let expanded = self.steps;
+        if self.restart_search().is_ok() {
+            self.step_to_end();
+        }
+        debug_assert_eq!(self.steps, expanded, "the same search");
     }
 
     /// One expansion of the stepping search, noting rejections per cell.
@@ -475,9 +510,7 @@ pub fn update(app: &mut App, action: Action) {
         }
         Action::RunToEnd => {
             app.animating = false;
-            while !app.search.is_done() {
-                app.step_once();
-            }
+            app.step_to_end();
         }
         Action::ToggleSets => app.show_sets = !app.show_sets,
         Action::HelpScroll(d) => {
@@ -548,6 +581,7 @@ pub fn update(app: &mut App, action: Action) {
             app.mode = if app.mode == Mode::Inspect {
                 Mode::Normal
             } else {
+                app.ensure_notes();
                 Mode::Inspect
             }
         }
