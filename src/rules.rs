@@ -191,7 +191,12 @@ impl StaticObstacles {
     /// The static rule the move `dir` from `cell` breaks, if any.
     #[inline]
     pub fn blocks(&self, cell: CellId, dir: usize) -> Option<Rule> {
-        let m = self.masks(cell);
+        StaticObstacles::blocked_by(self.masks(cell), dir)
+    }
+
+    /// [`Self::blocks`] from the cell's [`Self::masks`].
+    #[inline]
+    pub fn blocked_by(m: u64, dir: usize) -> Option<Rule> {
         if m >> dir & 1 == 1 {
             Some(Rule::Restricted)
         } else if m >> (32 + dir) & 1 == 1 {
@@ -453,12 +458,13 @@ pub struct MoveCost {
     pub cost: f64,
 }
 
-/// A move to judge: `dir` from `cell`, leaving its centre `a` at time `t`
+/// A move to judge: `dir` from a cell, leaving its centre `a` at time `t`
 /// for the centre `b` of its target, reached at `tb` (`t + length /
-/// speed`, as [`Rules::check`] computes it).
+/// speed`, as [`Rules::check`] computes it). `masks` are the cell's
+/// [`StaticObstacles::masks`].
 #[derive(Clone, Copy, Debug)]
 pub struct Leg {
-    pub cell: CellId,
+    pub masks: u64,
     pub dir: usize,
     pub a: Vec2,
     pub t: f64,
@@ -496,7 +502,8 @@ pub struct Rules {
     traffic: Arc<[(Traffic, TrafficBound)]>,
     pub limits: Limits,
     pub cost: CostWeights,
-    pub speed_kt: f64,
+    /// The airplane's speed, nmi per second.
+    speed_nmi_s: f64,
     /// Where this query starts: cell, time and the heading flown into it.
     pub start: CellId,
     pub t0: f64,
@@ -589,7 +596,7 @@ impl Rules {
             traffic,
             limits: s.limits,
             cost: s.cost,
-            speed_kt: s.aircraft.speed_kt,
+            speed_nmi_s: s.aircraft.speed_kt / 3600.0,
             start,
             t0: 0.0,
             initial_heading_deg: s.aircraft.initial_heading_deg,
@@ -621,8 +628,9 @@ impl Rules {
     }
 
     /// nmi per second.
+    #[inline]
     pub fn speed_nmi_s(&self) -> f64 {
-        self.speed_kt / 3600.0
+        self.speed_nmi_s
     }
 
     /// Distance of a cell centre from the reference route, nmi.
@@ -745,7 +753,7 @@ impl Rules {
         }
         let tb = t + self.table.step(dir).length_nmi / self.speed_nmi_s();
         let leg = Leg {
-            cell,
+            masks: self.obstacles.masks(cell),
             dir,
             a,
             t,
@@ -788,7 +796,7 @@ impl Rules {
         near: Option<&Nearby>,
     ) -> Result<MoveCost, Rule> {
         let Leg {
-            cell,
+            masks,
             dir,
             a,
             t,
@@ -805,7 +813,7 @@ impl Rules {
         {
             return Err(Rule::Dmax);
         }
-        if let Some(rule) = self.obstacles.blocks(cell, dir) {
+        if let Some(rule) = StaticObstacles::blocked_by(masks, dir) {
             return Err(rule);
         }
         let length_nmi = self.table.step(dir).length_nmi;
@@ -1218,7 +1226,7 @@ mod tests {
                         for t in [0.0, 97.0, 233.5, 401.0] {
                             let tb = t + rules.table.step(dir).length_nmi / rules.speed_nmi_s();
                             let leg = Leg {
-                                cell,
+                                masks: rules.static_obstacles().masks(cell),
                                 dir,
                                 a,
                                 t,

@@ -582,6 +582,9 @@ pub struct Search {
     /// `amax[h]`: the moves within Amax after heading `h`, and at `D` (the
     /// number of moves) those from the start ([`Rules::amax_mask`]).
     amax: Vec<u32>,
+    /// `turns[h * D + dir]`: the turn the rules judge for move `dir` after
+    /// heading `h` (`h = D` at the start; [`Rules::turn_judged`]).
+    turns: Vec<f64>,
     status: Status,
     last: Expansion,
     /// Whether `step` records each move's outcome in `last`.
@@ -627,6 +630,7 @@ impl Search {
                 to_goal: None,
             },
             amax: Vec::new(),
+            turns: Vec::new(),
             status: Status::NotStarted,
             last: Expansion::default(),
             record: true,
@@ -689,6 +693,12 @@ impl Search {
         let d = self.rules.moves.len();
         self.amax
             .extend((0..=d).map(|h| self.rules.amax_mask((h < d).then_some(h))));
+        self.turns.clear();
+        for h in 0..=d {
+            let incoming = (h < d).then_some(h);
+            let judged = (0..d).map(|dir| self.rules.turn_judged(incoming, dir));
+            self.turns.extend(judged);
+        }
         let speed = self.rules.speed_nmi_s();
         for (dir, leg) in self.leg_s.iter_mut().enumerate().take(d) {
             *leg = self.rules.table.step(dir).length_nmi / speed;
@@ -918,6 +928,7 @@ impl Search {
             slots,
             labels,
             amax,
+            turns,
             last,
             record,
             near,
@@ -930,7 +941,11 @@ impl Search {
         // judge with `incoming = None`; where they are dropped, every state
         // is judged so and no turn matters.
         let incoming = if state == START { None } else { heading };
-        let within_amax = amax[incoming.unwrap_or(amax.len() - 1)];
+        let d = amax.len() - 1;
+        let h = incoming.unwrap_or(d);
+        let within_amax = amax[h];
+        let turns = &turns[h * d..][..d];
+        let masks = rules.static_obstacles().masks(cell);
         let timed = rules.time;
         // For the time slot (see `Rules::earliest_arrival`).
         let start_centre = rules.grid.centre(rules.start);
@@ -953,9 +968,8 @@ impl Search {
                 Err(Rule::Amax)
             } else {
                 let b = v2((nc as f64 + 0.5) * cell_nmi, (nr as f64 + 0.5) * cell_nmi);
-                let turn = rules.turn_judged(incoming, dir);
                 let leg = Leg {
-                    cell,
+                    masks,
                     dir,
                     a,
                     t,
@@ -963,7 +977,7 @@ impl Search {
                     tb,
                 };
                 rules
-                    .check_after_turn(&leg, turn, Some(near))
+                    .check_after_turn(&leg, turns[dir], Some(near))
                     .map(|m| (m, b))
             };
             let outcome = match checked {
@@ -979,7 +993,10 @@ impl Search {
                             let t2 = tb;
                             let t_lb = rules.earliest_arrival_from(start_centre, b);
                             let rel = (t2 - t_lb) * inv_step;
-                            let slot = (rel.max(0.0) as usize).min(ts.slots as usize - 1);
+                            // (`rel` is clamped first, so that the conversion
+                            // is to a small integer: cheaper than to usize.)
+                            let last_slot = (ts.slots - 1) as f64;
+                            let slot = rel.max(0.0).min(last_slot) as u32 as usize;
                             (t2, slot)
                         }
                         None => (f64::NAN, 0),
