@@ -14,7 +14,7 @@
 //! - `traffic/*`: one full replan of the paper's case 1, and of a 30 x 30
 //!   case with 20 crossing aircraft and moving weather: the search alone,
 //!   and (`* hotkey`) all that the Amax hotkey does (new rules, the search
-//!   stepped to the end with its record, the plan).
+//!   run to the end, the plan).
 //! - `render/*`: one frame of the TUI at 120 x 40 into a TestBackend.
 //!
 //! Every benchmark first checks its answers (the optimal lengths, the same
@@ -375,8 +375,9 @@ fn traffic_all(c: &mut Criterion) {
             })
         });
         // What a hotkey does: Amax up (and, the next time, down again)
-        // through `update`, which rebuilds the rules and replans by
-        // stepping the search to the end, recording every expansion.
+        // through `update`, which makes the new rules (sharing the compiled
+        // airspace) and replans: the search run to the end, the plan and
+        // its terms.
         let hotkey = format!("{name} hotkey");
         let mut app = App::new(s, None).expect("app");
         let mut up = true;

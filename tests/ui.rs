@@ -153,6 +153,31 @@ fn the_inspector_notes_what_a_replan_rejected_however_it_ran() {
     assert!(a.notes_current && a.steps == 1);
 }
 
+#[test]
+fn replan_compiles_a_scenario_edited_in_place() {
+    use skyroute::airspace::{Area, AreaKind};
+    use skyroute::geometry::{Rect, Shape, v2};
+    let mut a = app("case1.toml");
+    let before = a.plan.plan.route.clone().expect("a route");
+    // A wall across the grid between the gates, but for a gap at the top.
+    a.scenario.restricted.push(Area {
+        name: "wall".into(),
+        kind: AreaKind::Prohibited,
+        shape: Shape::Rect(Rect {
+            min: v2(10.0, 0.0),
+            max: v2(12.0, 50.0),
+        }),
+    });
+    a.replan("edited");
+    let rules = skyroute::rules::Rules::for_scenario(&a.scenario);
+    let fresh = skyroute::plan::plan(&rules, false).expect("plans");
+    assert_eq!(
+        a.plan.plan.route.as_ref().map(|r| &r.cells),
+        fresh.route.as_ref().map(|r| &r.cells)
+    );
+    assert_ne!(a.plan.plan.route, Some(before), "the wall matters");
+}
+
 fn colours_of(t: &Terminal<TestBackend>, glyph: char) -> Vec<Color> {
     let buf = t.backend().buffer();
     buf.content()

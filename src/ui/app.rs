@@ -191,7 +191,7 @@ impl App {
             save_path,
             mode: Mode::Normal,
             help_scroll: 0,
-            rules,
+            rules: rules.clone(),
             search,
             steps: 0,
             notes: vec![CellNote::default(); n],
@@ -213,15 +213,16 @@ impl App {
             viewport: (80, 24),
             quit: false,
         };
-        app.replan("plan");
+        app.replan_with(rules, "plan");
         Ok(app)
     }
 
     /// Replans with the scenario as it is: the stepping search is run to
     /// the end, recording what it rejected where.
     pub fn replan(&mut self, why: &str) {
-        let rules = Rules::for_scenario_after(&self.scenario, (&self.scenario, &self.rules));
-        self.replan_with(rules, why);
+        // Compiled afresh: `scenario` may have been edited in place, so
+        // what the current rules were compiled from is not known.
+        self.replan_with(Rules::for_scenario(&self.scenario), why);
     }
 
     /// Replans with `rules`, the rules of the scenario as it is.
