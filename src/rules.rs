@@ -351,6 +351,10 @@ pub struct MoveTable {
     cell_nmi: f64,
     /// The longest step's length, nmi.
     longest_nmi: f64,
+    /// `not_back[d + 1]`: every move but the one back from `d` (for a move
+    /// into a cell `d + 1`, as a plain search's record holds it); all moves
+    /// at other indices.
+    not_back: [u32; 64],
 }
 
 impl MoveTable {
@@ -365,6 +369,7 @@ impl MoveTable {
             quantum_nmi: length_quantum(grid, longest),
             cell_nmi: grid.cell_nmi,
             longest_nmi: 0.0,
+            not_back: [u32::MAX; 64],
         };
         for i in 0..moves.len() {
             let m = &moves.moves[i];
@@ -379,7 +384,20 @@ impl MoveTable {
             t.reach = t.reach.max(m.dx.unsigned_abs()).max(m.dy.unsigned_abs());
             t.longest_nmi = t.longest_nmi.max(length_nmi);
         }
+        for (d, m) in moves.moves.iter().enumerate() {
+            let back = moves
+                .index_of(-m.dx, -m.dy)
+                .expect("moves come in opposite pairs");
+            t.not_back[d + 1] = !(1 << back);
+        }
         t
+    }
+
+    /// Every move but the one back whence a move `from` came: `from` is a
+    /// direction plus one (all moves for any other value).
+    #[inline]
+    pub fn not_back(&self, from: u64) -> u32 {
+        self.not_back[(from & 63) as usize]
     }
 
     /// The longest step's length, nmi.
@@ -481,6 +499,13 @@ pub struct Nearby {
 }
 
 impl Nearby {
+    /// Room for all that moves in `rules`, so that [`Rules::nearby`] does
+    /// not allocate.
+    pub fn reserve(&mut self, rules: &Rules) {
+        self.weather.reserve(rules.moving_weather.len());
+        self.traffic.reserve(rules.traffic.len());
+    }
+
     /// Whether nothing that moves is near.
     pub fn is_empty(&self) -> bool {
         self.weather.is_empty() && self.traffic.is_empty()

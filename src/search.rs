@@ -86,6 +86,9 @@ struct CellRec;
 impl CellRec {
     const FROM: u64 = 0x3f;
     const FROM_START: u64 = 33;
+    /// No move in: what the start's own expansion is given as its record's
+    /// move (no record holds it).
+    const NO_MOVE: u64 = 0;
     const CLOSED: u64 = 1 << 6;
     const GENERATION_SHIFT: u32 = 7;
     const GENERATIONS: u64 = 1 << 8;
@@ -479,8 +482,9 @@ impl PlainGrid<'_> {
 
 /// What [`PlainLabels::pop`] took off the open list.
 enum Popped {
-    /// A cell to expand, and its G in quanta; it is closed now.
-    Open(CellId, u64),
+    /// A cell to expand, its G in quanta and the move in (its record's
+    /// [`CellRec::FROM`]); it is closed now.
+    Open(CellId, u64, u64),
     /// The goal.
     Goal(CellId),
     /// Nothing: the open list is empty.
@@ -532,22 +536,25 @@ impl PlainLabels<'_> {
                 return Popped::Goal(cell);
             }
             self.cells[cell as usize] = r | CellRec::CLOSED;
-            return Popped::Open(cell, r >> CellRec::G_SHIFT);
+            return Popped::Open(cell, r >> CellRec::G_SHIFT, r & CellRec::FROM);
         }
         Popped::Empty
     }
 
     /// Expands `cell` at cost `g` (quanta) without recording the moves'
     /// outcomes: counts it and its blocked moves, and relaxes the others.
-    /// `start`: whether this is the start, whose moves come from
-    /// [`START`].
+    /// `from` is its record's move in, [`CellRec::NO_MOVE`] for the start
+    /// (whose moves come from [`START`]).
     #[inline(always)]
-    fn expand(&mut self, grid: &PlainGrid, cell: CellId, g: u64, start: bool) {
+    fn expand(&mut self, grid: &PlainGrid, cell: CellId, g: u64, from: u64) {
         let (at, inside, restricted, weather) = grid.judge(cell);
+        let start = from == CellRec::NO_MOVE;
         self.stats.expanded += 1;
         self.stats.rejected[Rule::Restricted as usize] += ones(restricted);
         self.stats.rejected[Rule::Weather as usize] += ones(weather);
-        for dir in bits(inside & !restricted & !weather) {
+        // The move back to where `from` came from reaches a closed cell:
+        // its outcome is known, and nothing counts it.
+        for dir in bits(inside & !restricted & !weather & grid.table.not_back(from)) {
             let (to, from, g2, at2) = grid.move_to(cell, at, dir, g, start);
             self.relax(to, from, g2, at2);
         }
@@ -699,6 +706,8 @@ impl Search {
             let judged = (0..d).map(|dir| self.rules.turn_judged(incoming, dir));
             self.turns.extend(judged);
         }
+        // What moves near an expansion is at most all that moves.
+        self.near.reserve(&self.rules);
         let speed = self.rules.speed_nmi_s();
         for (dir, leg) in self.leg_s.iter_mut().enumerate().take(d) {
             *leg = self.rules.table.step(dir).length_nmi / speed;
@@ -862,7 +871,7 @@ impl Search {
                 if self.jumping {
                     self.expand_jump(START, start, 0.0);
                 } else if self.plain {
-                    self.expand_plain(START, start, 0);
+                    self.expand_plain(START, start, 0, CellRec::NO_MOVE);
                 } else {
                     self.expand(START, start, None, 0.0, self.rules.t0);
                 }
@@ -872,8 +881,8 @@ impl Search {
         }
         if self.compact() {
             return match self.labels.plain().pop(self.rules.goal) {
-                Popped::Open(cell, g) => {
-                    self.expand_plain(cell, cell, g);
+                Popped::Open(cell, g, from) => {
+                    self.expand_plain(cell, cell, g, from);
                     Step::Expanded(&self.last)
                 }
                 Popped::Goal(cell) => {
@@ -1027,10 +1036,10 @@ impl Search {
     /// its length, so one load of the cell's obstacle masks judges all its
     /// moves. Costs are in whole quanta of the move table (`g` too), so
     /// the labels are compared and the open list ordered by integers.
-    fn expand_plain(&mut self, state: StateId, cell: CellId, g: u64) {
+    fn expand_plain(&mut self, state: StateId, cell: CellId, g: u64, from: u64) {
         if !self.record {
             let grid = PlainGrid::of(&self.rules, self.col_row);
-            self.labels.plain().expand(&grid, cell, g, state == START);
+            self.labels.plain().expand(&grid, cell, g, from);
             return;
         }
         let g_nmi = self.labels.nmi(g);
@@ -1076,7 +1085,7 @@ impl Search {
         let mut plain = self.labels.plain();
         self.status = loop {
             match plain.pop(goal) {
-                Popped::Open(cell, g) => plain.expand(&grid, cell, g, false),
+                Popped::Open(cell, g, from) => plain.expand(&grid, cell, g, from),
                 Popped::Goal(cell) => break Status::Found(cell),
                 Popped::Empty => break Status::Exhausted,
             }
