@@ -351,10 +351,6 @@ pub struct MoveTable {
     cell_nmi: f64,
     /// The longest step's length, nmi.
     longest_nmi: f64,
-    /// `not_back[d + 1]`: every move but the one back from `d` (for a move
-    /// into a cell `d + 1`, as a plain search's record holds it); all moves
-    /// at other indices.
-    not_back: [u32; 64],
 }
 
 impl MoveTable {
@@ -369,7 +365,6 @@ impl MoveTable {
             quantum_nmi: length_quantum(grid, longest),
             cell_nmi: grid.cell_nmi,
             longest_nmi: 0.0,
-            not_back: [u32::MAX; 64],
         };
         for i in 0..moves.len() {
             let m = &moves.moves[i];
@@ -384,20 +379,7 @@ impl MoveTable {
             t.reach = t.reach.max(m.dx.unsigned_abs()).max(m.dy.unsigned_abs());
             t.longest_nmi = t.longest_nmi.max(length_nmi);
         }
-        for (d, m) in moves.moves.iter().enumerate() {
-            let back = moves
-                .index_of(-m.dx, -m.dy)
-                .expect("moves come in opposite pairs");
-            t.not_back[d + 1] = !(1 << back);
-        }
         t
-    }
-
-    /// Every move but the one back whence a move `from` came: `from` is a
-    /// direction plus one (all moves for any other value).
-    #[inline]
-    pub fn not_back(&self, from: u64) -> u32 {
-        self.not_back[(from & 63) as usize]
     }
 
     /// The longest step's length, nmi.

@@ -86,9 +86,6 @@ struct CellRec;
 impl CellRec {
     const FROM: u64 = 0x3f;
     const FROM_START: u64 = 33;
-    /// No move in: what the start's own expansion is given as its record's
-    /// move (no record holds it).
-    const NO_MOVE: u64 = 0;
     const CLOSED: u64 = 1 << 6;
     const GENERATION_SHIFT: u32 = 7;
     const GENERATIONS: u64 = 1 << 8;
@@ -482,9 +479,8 @@ impl PlainGrid<'_> {
 
 /// What [`PlainLabels::pop`] took off the open list.
 enum Popped {
-    /// A cell to expand, its G in quanta and the move in (its record's
-    /// [`CellRec::FROM`]); it is closed now.
-    Open(CellId, u64, u64),
+    /// A cell to expand, and its G in quanta; it is closed now.
+    Open(CellId, u64),
     /// The goal.
     Goal(CellId),
     /// Nothing: the open list is empty.
@@ -536,25 +532,22 @@ impl PlainLabels<'_> {
                 return Popped::Goal(cell);
             }
             self.cells[cell as usize] = r | CellRec::CLOSED;
-            return Popped::Open(cell, r >> CellRec::G_SHIFT, r & CellRec::FROM);
+            return Popped::Open(cell, r >> CellRec::G_SHIFT);
         }
         Popped::Empty
     }
 
     /// Expands `cell` at cost `g` (quanta) without recording the moves'
     /// outcomes: counts it and its blocked moves, and relaxes the others.
-    /// `from` is its record's move in, [`CellRec::NO_MOVE`] for the start
-    /// (whose moves come from [`START`]).
+    /// `start`: whether this is the start, whose moves come from
+    /// [`START`].
     #[inline(always)]
-    fn expand(&mut self, grid: &PlainGrid, cell: CellId, g: u64, from: u64) {
+    fn expand(&mut self, grid: &PlainGrid, cell: CellId, g: u64, start: bool) {
         let (at, inside, restricted, weather) = grid.judge(cell);
-        let start = from == CellRec::NO_MOVE;
         self.stats.expanded += 1;
         self.stats.rejected[Rule::Restricted as usize] += ones(restricted);
         self.stats.rejected[Rule::Weather as usize] += ones(weather);
-        // The move back to where `from` came from reaches a closed cell:
-        // its outcome is known, and nothing counts it.
-        for dir in bits(inside & !restricted & !weather & grid.table.not_back(from)) {
+        for dir in bits(inside & !restricted & !weather) {
             let (to, from, g2, at2) = grid.move_to(cell, at, dir, g, start);
             self.relax(to, from, g2, at2);
         }
@@ -871,7 +864,7 @@ impl Search {
                 if self.jumping {
                     self.expand_jump(START, start, 0.0);
                 } else if self.plain {
-                    self.expand_plain(START, start, 0, CellRec::NO_MOVE);
+                    self.expand_plain(START, start, 0);
                 } else {
                     self.expand(START, start, None, 0.0, self.rules.t0);
                 }
@@ -881,8 +874,8 @@ impl Search {
         }
         if self.compact() {
             return match self.labels.plain().pop(self.rules.goal) {
-                Popped::Open(cell, g, from) => {
-                    self.expand_plain(cell, cell, g, from);
+                Popped::Open(cell, g) => {
+                    self.expand_plain(cell, cell, g);
                     Step::Expanded(&self.last)
                 }
                 Popped::Goal(cell) => {
@@ -1036,10 +1029,10 @@ impl Search {
     /// its length, so one load of the cell's obstacle masks judges all its
     /// moves. Costs are in whole quanta of the move table (`g` too), so
     /// the labels are compared and the open list ordered by integers.
-    fn expand_plain(&mut self, state: StateId, cell: CellId, g: u64, from: u64) {
+    fn expand_plain(&mut self, state: StateId, cell: CellId, g: u64) {
         if !self.record {
             let grid = PlainGrid::of(&self.rules, self.col_row);
-            self.labels.plain().expand(&grid, cell, g, from);
+            self.labels.plain().expand(&grid, cell, g, state == START);
             return;
         }
         let g_nmi = self.labels.nmi(g);
@@ -1085,7 +1078,7 @@ impl Search {
         let mut plain = self.labels.plain();
         self.status = loop {
             match plain.pop(goal) {
-                Popped::Open(cell, g, from) => plain.expand(&grid, cell, g, from),
+                Popped::Open(cell, g) => plain.expand(&grid, cell, g, false),
                 Popped::Goal(cell) => break Status::Found(cell),
                 Popped::Empty => break Status::Exhausted,
             }
