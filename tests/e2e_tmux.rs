@@ -1,6 +1,6 @@
 //! The real binary in a real terminal, as a person uses it: tmux runs a
 //! shell, the shell runs `skyroute`, keys are sent and the pane is read.
-//! CI installs tmux (`.ci/run`); without it this test fails and says so.
+//! CI installs tmux (`.ci/run`); without it these tests fail and say so.
 
 use std::process::Command;
 use std::thread::sleep;
@@ -69,12 +69,12 @@ fn map_of(screen: &str) -> String {
         .collect()
 }
 
-#[test]
-fn a_person_opens_changes_amax_and_quits() {
+/// A shell in a new tmux session, 100 x 32.
+fn shell(tag: &str) -> Session {
     if Command::new("tmux").arg("-V").output().is_err() {
         panic!("tmux is not installed: `apt-get install -y tmux` (CI's .ci/run does)");
     }
-    let name = format!("skyroute-e2e-{}", std::process::id());
+    let name = format!("skyroute-e2e-{tag}-{}", std::process::id());
     let s = Session(name.clone());
     s.tmux(&[
         "new-session",
@@ -94,6 +94,12 @@ fn a_person_opens_changes_amax_and_quits() {
         "--noprofile",
     ]);
     s.wait_for("$");
+    s
+}
+
+#[test]
+fn a_person_opens_changes_amax_and_quits() {
+    let s = shell("amax");
     let bin = env!("CARGO_BIN_EXE_skyroute");
     // From another folder: the default scenario is embedded.
     s.send(&[&format!("cd / && {bin}"), "Enter"]);
@@ -126,4 +132,63 @@ fn a_person_opens_changes_amax_and_quits() {
         !end.contains("30 x 30 cells"),
         "the alternate screen was left:\n{end}"
     );
+}
+
+/// The terminal UI of case 1 with its notes emptied, so that the first
+/// use of the inspector indexes past their end and panics: run by
+/// [`a_panic_in_the_ui_gives_the_terminal_back`] in tmux (ignored
+/// otherwise).
+#[test]
+#[ignore = "run in a terminal by a_panic_in_the_ui_gives_the_terminal_back"]
+fn panicking_ui() {
+    let s = skyroute::scenario::Scenario::from_toml("case1", skyroute::scenario::CASE1_TOML)
+        .expect("case 1");
+    let mut app = skyroute::ui::app::App::new(s, None).expect("an app");
+    app.notes.clear();
+    let look = skyroute::ui::render::Look {
+        ascii: false,
+        color: skyroute::ui::theme::ColorMode::None,
+    };
+    skyroute::ui::run(app, look).expect("the terminal");
+    unreachable!("the inspector panics first");
+}
+
+/// The terminal's line editing and echo as `stty` has them: `icanon echo`
+/// in a shell's usual (cooked) mode, `-icanon -echo` in raw mode.
+fn modes(s: &Session, tag: &str) -> String {
+    let cmd = format!(
+        r"stty -a | grep -Eo -- '(^| )-?(icanon|echo)( |;|$)' | tr -d ' ;\n'; echo ' <-modes-{tag}'"
+    );
+    s.send(&[&cmd, "Enter"]);
+    // (The output's line ends with the tag; the typed command's with a quote.)
+    let pane = s.wait_for(&format!("<-modes-{tag}\n"));
+    let line = pane
+        .lines()
+        .find(|l| l.ends_with(&format!(" <-modes-{tag}")))
+        .unwrap_or_else(|| panic!("no modes in:\n{pane}"));
+    let got = line.trim_end_matches(&format!(" <-modes-{tag}"));
+    got.replace("icanon", "icanon ").trim().to_string()
+}
+
+#[test]
+fn a_panic_in_the_ui_gives_the_terminal_back() {
+    let s = shell("panic");
+    let me = std::env::current_exe().expect("the test binary");
+    let before = modes(&s, "before");
+    assert_eq!(before, "icanon echo", "a shell's terminal to begin with");
+    s.send(&["clear", "Enter"]);
+    let run = format!(
+        "{} --ignored --exact panicking_ui --nocapture",
+        me.display()
+    );
+    s.send(&[&run, "Enter"]);
+    s.wait_for("Amax 45°");
+    s.send(&["i"]);
+    let end = s.wait_for("panicked");
+    assert!(
+        !end.contains("Amax 45°"),
+        "the alternate screen was left:\n{end}"
+    );
+    // Cooked mode and echo are back: what is typed shows, Enter runs it.
+    assert_eq!(modes(&s, "after"), "icanon echo", "raw mode was left");
 }
