@@ -74,22 +74,41 @@ impl JumpBits {
             by_col,
             open_share: 0.0,
         };
-        let (mut free, mut open) = (0usize, 0usize);
-        for r in 0..rows as i64 {
-            for c in 0..cols as i64 {
-                if bits.free(c, r) {
-                    free += 1;
-                    let mut around = (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy)));
-                    open += usize::from(around.all(|(dx, dy)| bits.free(c + dx, r + dy)));
-                }
-            }
-        }
+        let (free, open) = bits.count_open();
         bits.open_share = if free == 0 {
             0.0
         } else {
             open as f64 / free as f64
         };
         bits
+    }
+
+    /// The free cells, and those of them whose eight neighbours are free
+    /// too, a word of 64 cells at a time.
+    fn count_open(&self) -> (usize, usize) {
+        let (mut free, mut open) = (0, 0);
+        let n = self.row_words;
+        // A word of a line and the words of its cells' left and right
+        // neighbours (the padding words and lines are blocked).
+        let around = |line: &[u64], w: usize| {
+            let x = line[w];
+            (x, x << 1 | line[w - 1] >> 63, x >> 1 | line[w + 1] << 63)
+        };
+        for r in 1..=self.rows as usize {
+            let (below, at, above) = (
+                &self.by_row[(r - 1) * n..r * n],
+                &self.by_row[r * n..(r + 1) * n],
+                &self.by_row[(r + 1) * n..(r + 2) * n],
+            );
+            for w in 1..n - 1 {
+                let (x, left, right) = around(at, w);
+                let (b, bl, br) = around(below, w);
+                let (a, al, ar) = around(above, w);
+                free += x.count_ones() as usize;
+                open += (x & left & right & b & bl & br & a & al & ar).count_ones() as usize;
+            }
+        }
+        (free, open)
     }
 
     /// The share of the free cells whose eight neighbours are all free.
@@ -362,7 +381,7 @@ mod tests {
     }
 
     #[test]
-    fn word_jumps_match_the_cell_by_cell_definition() {
+    fn word_jumps_and_open_cells_match_the_cell_by_cell_definition() {
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
         let mut rand = move || {
             seed ^= seed << 13;
@@ -410,6 +429,18 @@ mod tests {
             grids += 1;
             let rules = crate::rules::Rules::for_scenario(&s);
             let bits = JumpBits::new(&s.grid, rules.static_obstacles());
+            // The free and the open cells, cell by cell.
+            let (mut free, mut open) = (0, 0);
+            for r in 0..rows as i64 {
+                for c in 0..cols as i64 {
+                    if bits.free(c, r) {
+                        free += 1;
+                        let all = |dy| (-1..=1).all(|dx| bits.free(c + dx, r + dy));
+                        open += usize::from((-1..=1).all(all));
+                    }
+                }
+            }
+            assert_eq!(bits.count_open(), (free, open), "{cols}x{rows}");
             for _ in 0..3000 {
                 let (c, r) = ((rand() % cols) as i64, (rand() % rows) as i64);
                 let goal = ((rand() % cols) as i64, (rand() % rows) as i64);
