@@ -758,7 +758,11 @@ impl Rules {
         if turn_deg > self.limits.amax_deg + LIMIT_EPS {
             return Err(Rule::Amax);
         }
-        let tb = t + self.table.step(dir).length_nmi / self.speed_nmi_s();
+        // The arrival matters only where something moves.
+        let tb = match self.time {
+            Some(_) => t + self.table.step(dir).length_nmi / self.speed_nmi_s(),
+            None => t,
+        };
         let leg = Leg {
             masks: self.obstacles.masks(cell),
             dir,

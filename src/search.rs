@@ -952,6 +952,7 @@ impl Search {
         // For the time slot (see `Rules::earliest_arrival`).
         let start_centre = rules.grid.centre(rules.start);
         let inv_step = timed.map_or(0.0, |ts| 1.0 / ts.step_s);
+        let last_slot = timed.map_or(0.0, |ts| (ts.slots - 1) as f64);
         let table = &*rules.table;
         let cell_nmi = rules.grid.cell_nmi;
         let a = v2((c as f64 + 0.5) * cell_nmi, (r as f64 + 0.5) * cell_nmi);
@@ -991,13 +992,12 @@ impl Search {
                 Ok((m, b)) => {
                     let heading2 = if headings > 1 { dir } else { 0 };
                     let (t2, slot) = match timed {
-                        Some(ts) => {
+                        Some(_) => {
                             let t2 = tb;
                             let t_lb = rules.earliest_arrival_from(start_centre, b);
                             let rel = (t2 - t_lb) * inv_step;
                             // (`rel` is clamped first, so that the conversion
                             // is to a small integer: cheaper than to usize.)
-                            let last_slot = (ts.slots - 1) as f64;
                             let slot = rel.max(0.0).min(last_slot) as u32 as usize;
                             (t2, slot)
                         }
