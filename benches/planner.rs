@@ -10,7 +10,9 @@
 //!   restricted cells (fixed seeds), 16 directions, Amax 45, a Dmax
 //!   corridor, turn and deviation weights; the peer searches the same
 //!   (cell, heading) states with the same successor function
-//!   (`Rules::check`) and costs (fixed-point, 1e9 per nmi).
+//!   (`Rules::check`), costs (fixed-point, 1e9 per nmi) and H (the least
+//!   cost around the static obstacles, `skyroute::reverse`, which both
+//!   work out as lazily).
 //! - `traffic/*`: one full replan of the paper's case 1, and of a 30 x 30
 //!   case with 20 crossing aircraft and moving weather: the search alone,
 //!   and (`* hotkey`) all that the Amax hotkey does (new rules, the search
@@ -25,10 +27,11 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use pathfinding::prelude::astar;
 use skyroute::movingai::{self, Query, Runner};
+use skyroute::reverse::ReverseDistance;
 use skyroute::rules::Rules;
 use skyroute::scenario::Scenario;
 use skyroute::search::{JumpPoints, Search};
-use std::cell::Cell;
+use std::cell::{Cell, RefCell};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -277,12 +280,27 @@ fn headings_scenario(n: u32, seed: u64) -> Scenario {
     Scenario::from_toml("headings", &text).expect("the headings scenario is valid")
 }
 
-/// The peer over the same (cell, heading) states and successor function.
-fn headings_peer(rules: &Rules) -> (Option<f64>, u64) {
+/// The peer over the same (cell, heading) states, successor function and
+/// H (the same reverse search, run as lazily as ours, in fixed point). As
+/// our search does for rules with the same static costs, it goes on with
+/// the reverse search of its last query, unless `afresh`.
+fn headings_peer(
+    rules: &Rules,
+    reverse: &RefCell<ReverseDistance>,
+    afresh: bool,
+) -> (Option<f64>, u64) {
     // A state: the cell and the index of the move that reached it (D for
     // the start, which has none).
     let d = rules.moves.len() as u8;
     let expanded = Cell::new(0u64);
+    if afresh {
+        reverse.borrow_mut().reset(rules);
+    }
+    // No way on from a cell: any H will do, as no route passes there.
+    let h = |cell| match reverse.borrow_mut().at(rules, cell) {
+        h if h.is_finite() => (h * SCALE_H).floor() as u64,
+        _ => u64::MAX / 4,
+    };
     let r = astar(
         &(rules.start, d),
         |&(cell, incoming)| {
@@ -294,7 +312,7 @@ fn headings_peer(rules: &Rules) -> (Option<f64>, u64) {
                 Some(((to, dir as u8), (m.cost * SCALE_H).round() as u64))
             })
         },
-        |&(cell, _)| (rules.heuristic(cell) * SCALE_H).floor() as u64,
+        |&(cell, _)| h(cell),
         |&(cell, _)| cell == rules.goal,
     );
     (r.map(|(_, c)| c as f64 / SCALE_H), expanded.get())
@@ -307,7 +325,8 @@ fn headings_all(c: &mut Criterion) {
         let mut search = Search::new(rules.clone(), false).expect("search");
         let ours = search.run().expect("a route");
         let our_exp = search.stats().expanded;
-        let (peer_cost, peer_exp) = headings_peer(&rules);
+        let reverse = RefCell::new(ReverseDistance::new());
+        let (peer_cost, peer_exp) = headings_peer(&rules, &reverse, true);
         let peer_cost = peer_cost.expect("the peer finds a route");
         assert!(
             (ours.cost - peer_cost).abs() <= 1e-6 * ours.cost.max(1.0),
@@ -315,14 +334,36 @@ fn headings_all(c: &mut Criterion) {
             ours.cost
         );
         let runs = if n > 300 { 3 } else { 5 };
+        // H afresh, as for a new scenario (what the reverse search costs
+        // is in both).
+        let t_peer_afresh = median(runs, || {
+            black_box(headings_peer(&rules, &reverse, true));
+        });
+        let t_afresh = median(runs, || {
+            search.forget_h();
+            search.reset(rules.clone()).unwrap();
+            black_box(search.run());
+        });
+        // And a replan whose static costs are those of the last one (as
+        // after an Amax or a separation hotkey, or moving traffic): H goes
+        // on where it was.
         let t_peer = median(runs, || {
-            black_box(headings_peer(&rules));
+            black_box(headings_peer(&rules, &reverse, false));
         });
         let t_ours = median(runs, || {
             search.reset(rules.clone()).unwrap();
             black_box(search.run());
         });
         let name = format!("headings/{n}x{n}");
+        let afresh = format!("{name} H afresh");
+        report(&afresh, "pathfinding", t_peer_afresh, peer_exp as f64, None);
+        report(
+            &afresh,
+            "skyroute",
+            t_afresh,
+            our_exp as f64,
+            Some(t_peer_afresh),
+        );
         report(&name, "pathfinding", t_peer, peer_exp as f64, None);
         report(&name, "skyroute", t_ours, our_exp as f64, Some(t_peer));
         let mut g = c.benchmark_group(name);
@@ -334,7 +375,7 @@ fn headings_all(c: &mut Criterion) {
             })
         });
         g.bench_function("pathfinding", |b| {
-            b.iter(|| black_box(headings_peer(&rules)))
+            b.iter(|| black_box(headings_peer(&rules, &reverse, false)))
         });
         g.finish();
     }

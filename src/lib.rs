@@ -10,6 +10,7 @@
 //! - [`rules`]: the rules a move must obey and the cost of a route;
 //! - [`search`]: the A* stepper over (cell, heading, time slot) states;
 //! - [`queue`]: its open lists, a radix heap and Dial's buckets;
+//! - [`reverse`]: H around the static obstacles, by a reverse resumable A*;
 //! - [`jump`]: jump point search, for the plain 8-direction case;
 //! - [`plan`]: one-shot planning and why there is no route;
 //! - [`simulation`]: flying a route and replanning on forecast updates;
@@ -60,6 +61,7 @@ pub mod plan;
 pub mod queue;
 pub mod random;
 pub mod report;
+pub mod reverse;
 pub mod rules;
 pub mod scenario;
 pub mod search;

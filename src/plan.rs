@@ -26,6 +26,9 @@ pub struct Plan {
     /// traffic.
     pub min_separation: Option<Separation>,
     pub stats: Stats,
+    /// Cells the reverse search behind H closed for this plan
+    /// ([`Search::reverse_expanded`]).
+    pub h_expanded: u64,
     pub elapsed: Duration,
 }
 
@@ -45,6 +48,7 @@ impl Plan {
             min_separation: route.as_ref().and_then(|r| min_separation(rules, r)),
             route,
             stats: *search.stats(),
+            h_expanded: search.reverse_expanded(),
             elapsed,
         }
     }

@@ -69,6 +69,7 @@ pub fn plan_json(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
         "search": {
             "expanded": plan.stats.expanded,
             "pushed": plan.stats.pushed,
+            "h_expanded": plan.h_expanded,
             "elapsed_ms": round(plan.elapsed.as_secs_f64() * 1e3, 3),
             "rejected": rejected_json(plan),
             "algorithm": "astar",
@@ -209,10 +210,14 @@ pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
     }
     let _ = writeln!(
         s,
-        "search:   {} expanded, {} pushed, {:.3} ms",
+        "search:   {} expanded, {} pushed, {:.3} ms{}",
         plan.stats.expanded,
         plan.stats.pushed,
-        plan.elapsed.as_secs_f64() * 1e3
+        plan.elapsed.as_secs_f64() * 1e3,
+        match plan.h_expanded {
+            0 => String::new(),
+            n => format!(" (H: {n} cells around the static obstacles)"),
+        }
     );
     s
 }

@@ -574,6 +574,23 @@ impl Rules {
         Rules::assemble(s, compiled, &s.weather, &s.traffic)
     }
 
+    /// Whether [`Rules::static_cost`] is the same function under both
+    /// rules, between the same start and goal: all that H around the
+    /// static obstacles ([`crate::reverse`]) depends on. The compiled
+    /// moves, move table and obstacles must be shared (as
+    /// [`Rules::for_scenario_after`] shares them), not only equal.
+    pub fn same_static_costs(&self, other: &Rules) -> bool {
+        self.grid == other.grid
+            && Arc::ptr_eq(&self.moves, &other.moves)
+            && Arc::ptr_eq(&self.table, &other.table)
+            && Arc::ptr_eq(&self.obstacles, &other.obstacles)
+            && self.start == other.start
+            && self.goal == other.goal
+            && self.reference == other.reference
+            && self.limits.dmax_nmi == other.limits.dmax_nmi
+            && self.cost.deviation_weight == other.cost.deviation_weight
+    }
+
     /// The rules of `s` with compiled moves, move table and obstacles.
     fn assemble(
         s: &Scenario,
@@ -646,11 +663,14 @@ impl Rules {
         point_segment_distance(self.grid.centre(cell), self.reference.0, self.reference.1)
     }
 
-    /// H(n), a lower bound on the cost from a cell to the goal: the
+    /// A lower bound on the cost from a cell to the goal: the
     /// straight-line distance, or with 8 directions the octile distance
     /// (the length of the shortest 8-direction path on an open grid), which
     /// is tighter and still never more than any route's cost. Both are
-    /// consistent: a move costs at least the drop in H it makes.
+    /// consistent: a move costs at least the drop in H it makes. It is the
+    /// search's H for plain rules ([`Rules::is_plain`]); other rules go
+    /// round the static obstacles ([`crate::reverse`], and
+    /// [`crate::search::Search::h`] for the H a search uses).
     #[inline]
     pub fn heuristic(&self, cell: CellId) -> f64 {
         let (c, r) = self.grid.col_row(cell);
@@ -794,6 +814,62 @@ impl Rules {
             .fold(0, |m, dir| m | 1 << dir)
     }
 
+    /// The deviation of a move's end `b` from the reference route, nmi (0
+    /// where it does not matter), or `Err(Dmax)` beyond Dmax.
+    #[inline(always)]
+    fn deviation_within_dmax(&self, b: Vec2) -> Result<f64, Rule> {
+        let deviation_nmi = if self.deviation_matters() {
+            point_segment_distance(b, self.reference.0, self.reference.1)
+        } else {
+            0.0
+        };
+        if let Some(dmax) = self.limits.dmax_nmi
+            && deviation_nmi > dmax + LIMIT_EPS
+        {
+            return Err(Rule::Dmax);
+        }
+        Ok(deviation_nmi)
+    }
+
+    /// D of a move of `length_nmi` whose end deviates `deviation_nmi`.
+    #[inline(always)]
+    fn deviation_cost(&self, length_nmi: f64, deviation_nmi: f64) -> f64 {
+        self.cost.deviation_weight * length_nmi * deviation_nmi
+    }
+
+    /// What the move `dir` into the cell centred at `b`, from a cell with
+    /// the static obstacle masks `masks`, costs whatever the heading and
+    /// the time: its length and its deviation cost, or `None` where Dmax
+    /// or a static obstacle rejects it. The same move by
+    /// [`Rules::check_after_turn`] is rejected too, or costs at least as
+    /// much: it adds the turn's cost to the length first, and a rounded
+    /// sum never falls as a term grows. So the least sum of these costs
+    /// along a path to the goal is a lower bound of any route's cost from
+    /// there ([`crate::reverse`]).
+    #[inline]
+    pub fn static_cost(&self, masks: u64, dir: usize, b: Vec2) -> Option<f64> {
+        self.static_cost_at(masks, dir, self.static_deviation(b)?)
+    }
+
+    /// The deviation of a move's end `b` from the reference route, nmi,
+    /// as [`Rules::static_cost`] has it: `None` beyond Dmax.
+    #[inline]
+    pub fn static_deviation(&self, b: Vec2) -> Option<f64> {
+        self.deviation_within_dmax(b).ok()
+    }
+
+    /// [`Rules::static_cost`] of a move whose end's
+    /// [`Rules::static_deviation`] is `deviation_nmi`: for all the moves
+    /// into one cell, which share it.
+    #[inline]
+    pub fn static_cost_at(&self, masks: u64, dir: usize, deviation_nmi: f64) -> Option<f64> {
+        if StaticObstacles::blocked_by(masks, dir).is_some() {
+            return None;
+        }
+        let length_nmi = self.table.step(dir).length_nmi;
+        Some(length_nmi + self.deviation_cost(length_nmi, deviation_nmi))
+    }
+
     /// The rest of [`Rules::check_at`] for a move whose turn, `turn_deg`
     /// (from [`Rules::turn_judged`]), is within Amax: Dmax, the static
     /// areas, weather and separation, and the cost. `near` is
@@ -814,16 +890,7 @@ impl Rules {
             b,
             tb,
         } = *leg;
-        let deviation_nmi = if self.deviation_matters() {
-            point_segment_distance(b, self.reference.0, self.reference.1)
-        } else {
-            0.0
-        };
-        if let Some(dmax) = self.limits.dmax_nmi
-            && deviation_nmi > dmax + LIMIT_EPS
-        {
-            return Err(Rule::Dmax);
-        }
+        let deviation_nmi = self.deviation_within_dmax(b)?;
         if let Some(rule) = StaticObstacles::blocked_by(masks, dir) {
             return Err(rule);
         }
@@ -845,7 +912,7 @@ impl Rules {
         }
         let cost = length_nmi
             + self.cost.turn_weight * turn_deg
-            + self.cost.deviation_weight * length_nmi * deviation_nmi;
+            + self.deviation_cost(length_nmi, deviation_nmi);
         Ok(MoveCost {
             length_nmi,
             turn_deg,

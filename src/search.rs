@@ -18,11 +18,23 @@
 //! the label carries its exact time, and every rule is checked with exact
 //! times, so no route that is returned breaks a rule. The start is a state
 //! of its own (it has no incoming heading). The first goal state taken from
-//! the open list ends the search: with H the straight-line distance to the
-//! goal (admissible and consistent, since every move costs at least its
-//! length), its cost is the least of all routes in this state space. Where
-//! time is kept, routes that meet a state with a dearer label than the one
-//! kept there are not extended, which is the price of a finite state space.
+//! the open list ends the search: with an admissible and consistent H, its
+//! cost is the least of all routes in this state space. Where time is
+//! kept, routes that meet a state with a dearer label than the one kept
+//! there are not extended, which is the price of a finite state space.
+//!
+//! # H
+//! - Plain rules (costs are lengths, nothing moves, no limits): the octile
+//!   distance with 8 directions, else the straight line, which every move
+//!   costs at least its drop of.
+//! - All other rules: the least cost to the goal around the static
+//!   obstacles, with Dmax and the deviation cost ([`crate::reverse`]),
+//!   which drops only the turns and what moves. On the paper's case 1 the
+//!   search expands 126 states with it instead of 3,643 with the straight
+//!   line. Its reverse search goes on from query to query while the static
+//!   costs stay the same ([`Rules::same_static_costs`]: an Amax or a
+//!   separation hotkey, a change of traffic), and starts again otherwise.
+//! - Dijkstra's algorithm (`dijkstra`): 0.
 //!
 //! # Storage
 //! The open list is a radix heap ([`crate::queue`]): A* with a consistent
@@ -47,6 +59,7 @@
 use crate::airspace::CellId;
 use crate::geometry::v2;
 use crate::queue::{DialQueue, RadixHeap};
+use crate::reverse::ReverseDistance;
 use crate::rules::{GoalDistance, Leg, MAX_MOVES, MoveTable, Nearby, Rule, Rules, StaticObstacles};
 
 /// An index into the state array, or [`START`].
@@ -310,22 +323,35 @@ struct Labels {
     stats: Stats,
     /// H; `None` for Dijkstra's algorithm (H = 0).
     to_goal: Option<GoalDistance>,
+    /// H around the static obstacles, where moves cost more than their
+    /// length or the time matters (`around`): [`crate::reverse`].
+    reverse: ReverseDistance,
+    around: bool,
 }
 
 impl Labels {
-    fn h(&self, at: (i64, i64)) -> f64 {
-        self.to_goal.map_or(0.0, |d| d.at(at.0, at.1))
+    /// H of the states in the cell at column and row `at`.
+    #[inline]
+    fn h(&mut self, rules: &Rules, at: (i64, i64)) -> f64 {
+        match self.to_goal {
+            None => 0.0,
+            Some(_) if self.around => {
+                let cell = rules.grid.id(at.0 as u32, at.1 as u32);
+                self.reverse.at(rules, cell)
+            }
+            Some(d) => d.at(at.0, at.1),
+        }
     }
 
-    /// Counts an expansion of `state` (in the cell at column and row `at`)
-    /// and, when recording (`last`), starts its record.
+    /// Counts an expansion of `state` (in `cell`, at `t`, reached at cost
+    /// `g`) and, when recording (`last`), starts its record.
     fn begin(
         &mut self,
+        rules: &Rules,
         last: Option<&mut Expansion>,
         state: StateId,
         cell: CellId,
         g: f64,
-        at: (i64, i64),
         t: f64,
     ) {
         self.stats.expanded += 1;
@@ -335,7 +361,8 @@ impl Labels {
         last.state = state;
         last.cell = cell;
         last.g = g;
-        last.h = self.h(at);
+        let (c, r) = rules.grid.col_row(cell);
+        last.h = self.h(rules, (c as i64, r as i64));
         last.t = t;
         last.successors.clear();
     }
@@ -383,7 +410,7 @@ impl Labels {
     /// time). The open list holds F and the state only: the label is the
     /// state's record.
     #[inline(always)]
-    fn relax(&mut self, id: StateId, l: Label) -> Outcome {
+    fn relax(&mut self, rules: &Rules, id: StateId, l: Label) -> Outcome {
         let open = self.generation << 1;
         let rec = &mut self.recs[id as usize];
         if rec.stamp == open | 1 {
@@ -405,7 +432,8 @@ impl Labels {
         if let Some(t) = l.t {
             self.times[id as usize] = t;
         }
-        self.heap.push(l.g + self.h(l.at), id);
+        let h = self.h(rules, l.at);
+        self.heap.push(l.g + h, id);
         self.opened(id, fresh)
     }
 }
@@ -628,6 +656,8 @@ impl Search {
                 quantum: 0.0,
                 stats: Stats::default(),
                 to_goal: None,
+                reverse: ReverseDistance::new(),
+                around: false,
             },
             amax: Vec::new(),
             turns: Vec::new(),
@@ -669,6 +699,8 @@ impl Search {
     pub fn reset(&mut self, rules: Rules) -> Result<(), SetupError> {
         let (states, headings, slots) = Search::states_needed(&rules)?;
         let timed = rules.time.is_some();
+        // H around the obstacles holds while the static costs are the same.
+        let h_holds = self.labels.around && self.rules.same_static_costs(&rules);
         self.rules = rules;
         self.headings = headings;
         self.slots = slots;
@@ -729,6 +761,16 @@ impl Search {
         }
         self.col_row = ColRow::new(self.rules.grid.cols);
         self.labels.to_goal = (!self.dijkstra).then(|| self.rules.goal_distance());
+        // Plain costs are lengths, which the octile distance bounds well
+        // (and exactly, in quanta); other costs and rules go round the
+        // static obstacles.
+        let around = !self.dijkstra && !self.plain;
+        if around && h_holds {
+            self.labels.reverse.keep();
+        } else if around {
+            self.labels.reverse.reset(&self.rules);
+        }
+        self.labels.around = around;
         // Plain rules cost lengths only, which the move table makes exact
         // multiples of one quantum: the plain search's F is a whole number
         // of quanta, and jump points' F an exact sum (8 directions, octile
@@ -789,6 +831,42 @@ impl Search {
         let hd = (s / self.slots) % self.headings;
         let cell = (s / self.slots / self.headings) as CellId;
         (cell, (self.headings > 1).then_some(hd), slot)
+    }
+
+    /// H of the states in `cell` as this search has it: 0 for Dijkstra's
+    /// algorithm, the octile distance in a plain search, else the least
+    /// cost around the static obstacles ([`crate::reverse`]), known once
+    /// the search has reached the cell (`None` before; infinite where no
+    /// way leads to the goal).
+    pub fn h(&self, cell: CellId) -> Option<f64> {
+        let l = &self.labels;
+        match l.to_goal {
+            None => Some(0.0),
+            Some(_) if l.around => l.reverse.known(cell),
+            Some(d) => {
+                let (c, r) = self.rules.grid.col_row(cell);
+                Some(d.at(c as i64, r as i64))
+            }
+        }
+    }
+
+    /// Makes the next [`Search::reset`] work H out afresh, even for rules
+    /// with the same static costs (which otherwise go on with what the
+    /// last query found): to time or test a query on its own.
+    pub fn forget_h(&mut self) {
+        if self.labels.around {
+            self.labels.reverse.reset(&self.rules);
+        }
+    }
+
+    /// The expansions of the reverse search behind [`Search::h`] in this
+    /// query (0 where H needs none, or the last query's H held).
+    pub fn reverse_expanded(&self) -> u64 {
+        if self.labels.around {
+            self.labels.reverse.expanded()
+        } else {
+            0
+        }
     }
 
     /// Whether a state has been reached in this query, and if so whether it
@@ -861,6 +939,11 @@ impl Search {
                     self.status = Status::Found(START);
                     return Step::Found;
                 }
+                if self.labels.around {
+                    // H of the start: the least cost of any route, which
+                    // the inspector shows.
+                    self.labels.reverse.at(&self.rules, start);
+                }
                 if self.jumping {
                     self.expand_jump(START, start, 0.0);
                 } else if self.plain {
@@ -917,8 +1000,7 @@ impl Search {
     fn begin_expansion(&mut self, state: StateId, cell: CellId, g: f64, t: f64) -> (u32, u32) {
         let (c, r) = self.col_row.of(cell);
         let last = self.record.then_some(&mut self.last);
-        self.labels
-            .begin(last, state, cell, g, (c as i64, r as i64), t);
+        self.labels.begin(&self.rules, last, state, cell, g, t);
         (c, r)
     }
 
@@ -1010,7 +1092,7 @@ impl Search {
                         parent: state,
                         at: (nc, nr),
                     };
-                    labels.relax(id, label)
+                    labels.relax(rules, id, label)
                 }
             };
             if record {
@@ -1191,7 +1273,7 @@ impl Search {
                 parent: state,
                 at: (jx, jy),
             };
-            labels.relax(jg.id(jx, jy), label);
+            labels.relax(rules, jg.id(jx, jy), label);
         }
         labels.end();
     }

@@ -269,3 +269,82 @@ fn rules_after_a_change_share_the_compiled_airspace_only_where_it_is_the_same() 
         }
     }
 }
+
+/// A search that goes on with the last query's H (the reverse search of
+/// `skyroute::reverse`, kept while the static costs are the same) plans
+/// as a fresh search, bit for bit and count for count; and works H out
+/// afresh wherever a change touches what H depends on.
+#[test]
+fn a_search_keeps_h_only_while_the_static_costs_are_the_same() {
+    use skyroute::geometry::v2;
+    let base = {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/scenarios/tight_dmax.toml"
+        ))
+        .expect("scenario");
+        Scenario::from_toml("tight_dmax.toml", &text).expect("valid")
+    };
+    type Change = fn(&mut Scenario);
+    let keeps: [(&str, Change); 4] = [
+        ("none", |_| {}),
+        ("amax", |s| s.limits.amax_deg = 60.0),
+        ("separation", |s| s.limits.separation_nmi = 8.0),
+        ("turn weight", |s| s.cost.turn_weight = 0.02),
+    ];
+    let afresh: [(&str, Change); 5] = [
+        ("dmax", |s| {
+            s.limits.dmax_nmi = s.limits.dmax_nmi.map(|d| d * 2.0)
+        }),
+        ("no dmax", |s| s.limits.dmax_nmi = None),
+        ("deviation weight", |s| s.cost.deviation_weight = 0.05),
+        ("start", |s| s.aircraft.start = v2(1.0, 33.0)),
+        ("area moved", |s| {
+            s.restricted.swap_remove(0);
+        }),
+    ];
+    let known = Rules::for_scenario(&base);
+    let mut reused = Search::new(known.clone(), false).expect("fits");
+    for (kept, changes) in [(true, &keeps[..]), (false, &afresh[..])] {
+        for (name, change) in changes {
+            reused.reset(known.clone()).unwrap();
+            reused.run();
+            let mut s = base.clone();
+            change(&mut s);
+            let rules = Rules::for_scenario_after(&s, (&base, &known));
+            assert_eq!(rules.same_static_costs(&known), kept, "{name}");
+            reused.reset(rules.clone()).unwrap();
+            let route = reused.run().map(|r| (r.cells, r.cost.to_bits()));
+            let mut f = Search::new(rules.clone(), false).expect("fits");
+            let want = f.run().map(|r| (r.cells, r.cost.to_bits()));
+            assert_eq!(route, want, "{name}: the plan of a fresh search");
+            assert_eq!(
+                reused.stats(),
+                f.stats(),
+                "{name}: the counts of a fresh search"
+            );
+            if kept {
+                assert!(
+                    reused.reverse_expanded() < f.reverse_expanded(),
+                    "{name}: H went on ({} vs {} afresh)",
+                    reused.reverse_expanded(),
+                    f.reverse_expanded()
+                );
+            } else {
+                assert_eq!(reused.reverse_expanded(), f.reverse_expanded(), "{name}");
+            }
+        }
+    }
+    // Unchanged rules need nothing new of H; forgetting it works it out
+    // again.
+    reused.reset(known.clone()).unwrap();
+    reused.run();
+    let afresh_count = reused.reverse_expanded();
+    reused.reset(known.clone()).unwrap();
+    reused.run();
+    assert_eq!(reused.reverse_expanded(), 0);
+    reused.forget_h();
+    reused.reset(known.clone()).unwrap();
+    reused.run();
+    assert_eq!(reused.reverse_expanded(), afresh_count);
+}

@@ -62,8 +62,11 @@ fn snapshot_opening_view_of_case1() {
 #[test]
 fn snapshot_mid_search() {
     let mut a = app("case1.toml");
-    keys(&mut a, "NNnnnnn");
-    assert_eq!(a.steps, 205);
+    // About half of the search (126 expansions with H around the static
+    // obstacles).
+    keys(&mut a, &"n".repeat(60));
+    assert_eq!(a.steps, 60);
+    assert!(!a.search.is_done());
     snap!("mid_search", a);
 }
 

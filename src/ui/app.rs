@@ -463,6 +463,7 @@ fn empty_plan() -> PlanView {
             terms: None,
             min_separation: None,
             stats: Default::default(),
+            h_expanded: 0,
             elapsed: Duration::ZERO,
         },
         relax: None,

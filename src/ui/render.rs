@@ -646,11 +646,11 @@ fn inspector_lines(app: &App, lines: &mut Vec<Line<'_>>) {
     match best_label(&app.search, cell) {
         Some((state, g_cost, closed)) => {
             let t = app.rules.terms(&app.search.route_to(state).cells);
-            let h = app.rules.heuristic(cell);
+            let h = app.search.h(cell).map_or("-".into(), |h| format!("{h:.2}"));
             lines.push(Line::from(vec![
                 head(""),
                 Span::raw(format!(
-                    "{}: G {:.2} H {:.2} A {:.2} D {:.2} (g {:.2})",
+                    "{}: G {:.2} H {} A {:.2} D {:.2} (g {:.2})",
                     if closed { "expanded" } else { "open" },
                     t.distance_nmi,
                     h,
