@@ -345,8 +345,7 @@ fn headings_all(c: &mut Criterion) {
             black_box(search.run());
         });
         // And a replan whose static costs are those of the last one (as
-        // after an Amax or a separation hotkey, or moving traffic): H goes
-        // on where it was.
+        // after an Amax or a separation hotkey): H goes on where it was.
         let t_peer = median(runs, || {
             black_box(headings_peer(&rules, &reverse, false));
         });

@@ -29,7 +29,7 @@
 //! ([`ReverseDistance::keep`]) rather than start again.
 
 use crate::airspace::CellId;
-use crate::geometry::{Vec2, v2};
+use crate::geometry::v2;
 use crate::queue::RadixHeap;
 use crate::rules::Rules;
 
@@ -50,8 +50,8 @@ pub struct ReverseDistance {
     stamp: Vec<u32>,
     generation: u32,
     open: RadixHeap<CellId>,
-    /// The start's centre, nmi, for the reverse search's H.
-    start: Vec2,
+    /// The start's column and row, for the reverse search's H.
+    start: (f64, f64),
     /// Expansions of the reverse search in this query.
     expanded: u64,
 }
@@ -82,7 +82,8 @@ impl ReverseDistance {
             self.generation = 1;
         }
         self.open.clear();
-        self.start = rules.grid.centre(rules.start);
+        let (c, r) = rules.grid.col_row(rules.start);
+        self.start = (c as f64, r as f64);
         self.expanded = 0;
         let goal = rules.goal as usize;
         self.cost[goal] = 0.0;
@@ -91,11 +92,13 @@ impl ReverseDistance {
     }
 
     /// The reverse search's own H: the straight line to the start, which no
-    /// move's length is below, shrunk against the rounding.
+    /// move's length is below, shrunk against the rounding. In cells, then
+    /// nmi, so that it is finite on grids of any cell size.
     #[inline]
     fn h(&self, rules: &Rules, cell: CellId) -> f64 {
-        let d = rules.grid.centre(cell) - self.start;
-        (d.x * d.x + d.y * d.y).sqrt() * MARGIN
+        let (c, r) = rules.grid.col_row(cell);
+        let (dx, dy) = (c as f64 - self.start.0, r as f64 - self.start.1);
+        (dx * dx + dy * dy).sqrt() * rules.grid.cell_nmi * MARGIN
     }
 
     /// The least cost from `cell` to the goal over the static obstacles
@@ -112,10 +115,14 @@ impl ReverseDistance {
         self.cost[cell as usize] * MARGIN
     }
 
-    /// H of `cell` if the reverse search has closed it.
+    /// H of `cell` if the reverse search has closed it, or infinite if it
+    /// has closed every cell that has a way to the goal and not this one.
     pub fn known(&self, cell: CellId) -> Option<f64> {
         let closed = self.generation << 1 | 1;
-        (self.stamp.get(cell as usize) == Some(&closed)).then(|| self.cost[cell as usize] * MARGIN)
+        if self.stamp.get(cell as usize) == Some(&closed) {
+            return Some(self.cost[cell as usize] * MARGIN);
+        }
+        self.open.is_empty().then_some(f64::INFINITY)
     }
 
     /// Expansions of the reverse search in this query.
@@ -279,28 +286,75 @@ mod tests {
         }
     }
 
+    /// Every move the rules allow ([`Rules::check`], from every heading it
+    /// may be flown in with, at several times) costs at least its static
+    /// cost, and H is consistent over it: no forward move is one that the
+    /// reverse search forbids or prices higher.
     #[test]
     fn h_is_consistent_over_every_move_the_rules_allow() {
         let mut reverse = ReverseDistance::new();
+        let mut checked = 0;
         for s in scenarios() {
             let rules = Rules::for_scenario(&s);
+            assert!(rules.time.is_some(), "traffic and weather move");
             reverse.reset(&rules);
-            let grid = rules.grid;
-            for x in 0..grid.cell_count() as CellId {
-                let (c, r) = grid.col_row(x);
-                for dir in 0..rules.moves.len() {
-                    let st = rules.table.step(dir);
-                    let Some(y) = grid.checked_id(c as i64 + st.dx as i64, r as i64 + st.dy as i64)
-                    else {
+            let d = rules.moves.len();
+            for x in 0..rules.grid.cell_count() as CellId {
+                let hx = reverse.at(&rules, x);
+                for dir in 0..d {
+                    let Some(y) = rules.target(x, dir) else {
                         continue;
                     };
-                    let masks = rules.static_obstacles().masks(x);
-                    let Some(m) = rules.static_cost(masks, dir, grid.centre(y)) else {
-                        continue;
-                    };
-                    let (hx, hy) = (reverse.at(&rules, x), reverse.at(&rules, y));
-                    assert!(hx <= m + hy, "{x} -> {y}: {hx} > {m} + {hy}");
+                    let hy = reverse.at(&rules, y);
+                    for incoming in std::iter::once(None).chain((0..d).map(Some)) {
+                        for t in [0.0, 40.0, 300.0] {
+                            let Ok(m) = rules.check(x, incoming, dir, y, t) else {
+                                continue;
+                            };
+                            let masks = rules.static_obstacles().masks(x);
+                            let floor = rules.static_cost(masks, dir, rules.grid.centre(y));
+                            assert!(
+                                floor.is_some_and(|f| f <= m.cost),
+                                "{x} -> {y}: {floor:?} vs {m:?}"
+                            );
+                            assert!(hx <= m.cost + hy, "{x} -> {y}: {hx} > {} + {hy}", m.cost);
+                            checked += 1;
+                        }
+                    }
                 }
+            }
+        }
+        assert!(checked > 100_000, "{checked} moves checked");
+    }
+
+    /// The reverse search's own H stays finite and ordered on grids of any
+    /// cell size (it is worked out in cells): H is the least static cost
+    /// on a walled grid of cells of 1e-3 to 1e250 nmi.
+    #[test]
+    fn h_is_exact_on_grids_of_any_cell_size() {
+        let mut reverse = ReverseDistance::new();
+        for cell in [1e-3, 1.0, 1e160, 1e250] {
+            let text = format!(
+                "name = \"wall\"\n[grid]\ncols = 12\nrows = 9\ncell_nmi = {cell:e}\n\
+                 [aircraft]\nstart = [{:e}, {:e}]\ngoal = [{:e}, {:e}]\nspeed_kt = 450.0\n\
+                 [limits]\namax_deg = 90.0\n[cost]\nturn_weight = 0.01\ndeviation_weight = 0.0\n\
+                 [search]\nneighborhood = 8\n\
+                 [[restricted]]\nname = \"w\"\ncells = [[6, 0], [6, 1], [6, 2], [6, 3], [6, 4], [6, 5], [6, 6], [6, 7]]\n",
+                0.5 * cell,
+                4.5 * cell,
+                11.5 * cell,
+                4.5 * cell
+            );
+            let s = Scenario::from_toml("wall", &text).expect("valid");
+            let rules = Rules::for_scenario(&s);
+            let exact = full_dijkstra(&rules);
+            reverse.reset(&rules);
+            for c in 0..rules.grid.cell_count() as CellId {
+                let (h, want) = (reverse.at(&rules, c), exact[c as usize]);
+                assert!(
+                    h <= want && h >= want * (1.0 - 1e-9) || h == want,
+                    "cells of {cell:e} nmi, cell {c}: {h:e} vs {want:e}"
+                );
             }
         }
     }

@@ -663,22 +663,15 @@ impl Rules {
         point_segment_distance(self.grid.centre(cell), self.reference.0, self.reference.1)
     }
 
-    /// A lower bound on the cost from a cell to the goal: the
-    /// straight-line distance, or with 8 directions the octile distance
-    /// (the length of the shortest 8-direction path on an open grid), which
-    /// is tighter and still never more than any route's cost. Both are
-    /// consistent: a move costs at least the drop in H it makes. It is the
-    /// search's H for plain rules ([`Rules::is_plain`]); other rules go
-    /// round the static obstacles ([`crate::reverse`], and
-    /// [`crate::search::Search::h`] for the H a search uses).
-    #[inline]
-    pub fn heuristic(&self, cell: CellId) -> f64 {
-        let (c, r) = self.grid.col_row(cell);
-        self.goal_distance().at(c as i64, r as i64)
-    }
-
-    /// [`Rules::heuristic`] as a value for the search's inner loop, which
-    /// knows each cell's column and row (no division, no lookups).
+    /// H of a plain search ([`Rules::is_plain`]), a lower bound on the cost
+    /// from a cell to the goal: the straight-line distance, or with 8
+    /// directions the octile distance (the length of the shortest
+    /// 8-direction path on an open grid), which is tighter and still never
+    /// more than any route's cost. Both are consistent: a move costs at
+    /// least the drop in H it makes. For cells given by column and row (no
+    /// division, no lookups). Other rules go round the static obstacles
+    /// ([`crate::reverse`]; [`crate::search::Search::h`] gives the H a
+    /// search uses).
     pub fn goal_distance(&self) -> GoalDistance {
         let (gc, gr) = self.grid.col_row(self.goal);
         let t = &self.table;
@@ -854,7 +847,7 @@ impl Rules {
     /// The deviation of a move's end `b` from the reference route, nmi,
     /// as [`Rules::static_cost`] has it: `None` beyond Dmax.
     #[inline]
-    pub fn static_deviation(&self, b: Vec2) -> Option<f64> {
+    pub(crate) fn static_deviation(&self, b: Vec2) -> Option<f64> {
         self.deviation_within_dmax(b).ok()
     }
 
@@ -862,7 +855,7 @@ impl Rules {
     /// [`Rules::static_deviation`] is `deviation_nmi`: for all the moves
     /// into one cell, which share it.
     #[inline]
-    pub fn static_cost_at(&self, masks: u64, dir: usize, deviation_nmi: f64) -> Option<f64> {
+    pub(crate) fn static_cost_at(&self, masks: u64, dir: usize, deviation_nmi: f64) -> Option<f64> {
         if StaticObstacles::blocked_by(masks, dir).is_some() {
             return None;
         }
@@ -1046,7 +1039,8 @@ fn length_quantum(grid: &Grid, longest: f64) -> f64 {
     if q.is_normal() { q } else { 0.0 }
 }
 
-/// [`Rules::heuristic`], H(n), for cells given by column and row.
+/// [`Rules::goal_distance`], H(n) of a plain search, for cells given by
+/// column and row.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GoalDistance {
     goal: (i64, i64),

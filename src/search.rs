@@ -32,8 +32,9 @@
 //!   which drops only the turns and what moves. On the paper's case 1 the
 //!   search expands 126 states with it instead of 3,643 with the straight
 //!   line. Its reverse search goes on from query to query while the static
-//!   costs stay the same ([`Rules::same_static_costs`]: an Amax or a
-//!   separation hotkey, a change of traffic), and starts again otherwise.
+//!   costs stay the same ([`Rules::same_static_costs`]: after an Amax or a
+//!   separation hotkey), and starts again otherwise (a new start, as in
+//!   flight, or new rules compiled afresh).
 //! - Dijkstra's algorithm (`dijkstra`): 0.
 //!
 //! # Storage
@@ -153,7 +154,7 @@ pub struct Expansion {
     pub cell: CellId,
     /// G + A + D so far.
     pub g: f64,
-    /// H: straight-line distance to the goal.
+    /// H ([`Search::h`]).
     pub h: f64,
     pub t: f64,
     pub successors: Vec<Successor>,
@@ -834,10 +835,10 @@ impl Search {
     }
 
     /// H of the states in `cell` as this search has it: 0 for Dijkstra's
-    /// algorithm, the octile distance in a plain search, else the least
-    /// cost around the static obstacles ([`crate::reverse`]), known once
-    /// the search has reached the cell (`None` before; infinite where no
-    /// way leads to the goal).
+    /// algorithm, the octile distance (or straight line) in a plain search,
+    /// else the least cost around the static obstacles
+    /// ([`crate::reverse`]), known once the search has reached the cell
+    /// (`None` before; infinite where no way leads to the goal).
     pub fn h(&self, cell: CellId) -> Option<f64> {
         let l = &self.labels;
         match l.to_goal {
