@@ -611,7 +611,7 @@ impl PlainLabels<'_> {
     /// over the free moves and the branch on each one's verdict mispredict
     /// (their counts and outcomes are the data's); this way only the loop
     /// over the kept ones does: 1.4-1.6 fewer mispredicted branches an
-    /// expansion on the Moving AI maps, for 26-92 more instructions.
+    /// expansion on the Moving AI maps, for 40-105 more instructions.
     #[inline(always)]
     fn relax_all_eight(
         &mut self,
