@@ -32,16 +32,26 @@ impl Session {
     /// reaches tmux in pieces: the first may show before the rest is
     /// drawn), and returns the pane.
     fn wait_for(&self, what: &str) -> String {
+        self.wait_until(&format!("showed `{what}`"), |s| s.contains(what))
+    }
+
+    /// Waits until the pane no longer shows `what` and has stopped
+    /// changing.
+    fn wait_gone(&self, what: &str) -> String {
+        self.wait_until(&format!("stopped showing `{what}`"), |s| !s.contains(what))
+    }
+
+    fn wait_until(&self, said: &str, done: impl Fn(&str) -> bool) -> String {
         let t = Instant::now();
         let mut last = String::new();
         loop {
             let s = self.screen();
-            if s.contains(what) && s == last {
+            if done(&s) && s == last {
                 return s;
             }
             last = s.clone();
             if t.elapsed() > Duration::from_secs(20) {
-                panic!("the pane never showed `{what}`; it shows:\n{s}");
+                panic!("the pane never {said}; it shows:\n{s}");
             }
             sleep(Duration::from_millis(100));
         }
@@ -124,8 +134,11 @@ fn a_person_opens_changes_amax_and_quits() {
         map_after.contains('╌'),
         "the previous route is drawn faintly:\n{after}"
     );
-    // q quits and the shell is back, the screen restored.
+    // q quits and the shell is back, the screen restored. (What is typed
+    // before the terminal is the shell's again may go to the UI, or be
+    // dropped as the terminal leaves raw mode: wait for the UI to go.)
     s.send(&["q"]);
+    s.wait_gone("30 x 30 cells");
     s.send(&["echo shell-is-back-$?", "Enter"]);
     let end = s.wait_for("shell-is-back-0");
     assert!(
