@@ -13,7 +13,9 @@
 //!   checker (rejected for the same rule, or allowed).
 //!
 //! Two planner bugs found this way (no separation check for a route of no
-//! moves; one-point tracks ignored) are fixed, and pinned by plain tests.
+//! moves; one-point tracks ignored) are fixed, and pinned by plain tests;
+//! so is one of the reference's (it flew exact move lengths, not the
+//! planner's, and put arrivals on a slot's edge in the slot before).
 
 mod support;
 
@@ -174,7 +176,11 @@ proptest! {
     fn dynamic_cost_matches_naive_dijkstra(spec in dynamic_spec()) {
         let Some((text, s)) = load(&spec) else { return Err(TestCaseError::reject("does not load")) };
         let ck = Checker::new(&s);
-        let slots = Slots { step_s: s.search.time_step_s, slots: s.search.time_slots as usize };
+        let slots = Slots {
+            step_s: s.search.time_step_s,
+            slots: s.search.time_slots as usize,
+            quantum_nmi: Rules::for_scenario(&s).table.quantum_nmi(),
+        };
         let reference = naive_dijkstra(&ck, slots);
         let ref_cost = reference.as_ref().map(|r| r.cost);
         if let Some(r) = &reference {
@@ -280,6 +286,68 @@ proptest! {
 // The checker catches what it should.
 
 /// A scenario from a few lines of TOML under a common header.
+/// A case proptest found: arrivals that fall exactly on a slot's edge (a
+/// slot is half a cell's flight here) land in the planner's slot only if
+/// the reference flies the planner's rounded-up move lengths; with exact
+/// lengths it put one in the slot before, kept a cheaper label there, and
+/// missed the planner's route (29.73 against 27.81). Pins `Slots::flown`.
+#[test]
+fn the_reference_flies_the_planners_move_lengths_at_slot_edges() {
+    let s = scenario(
+        r#"[grid]
+cols = 7
+rows = 7
+cell_nmi = 1.0
+map = """
+#######
+#######
+#######
+##.#..#
+##.....
+##.....
+#####..
+"""
+[aircraft]
+start = [5.5, 0.5]
+goal = [2.5, 3.5]
+speed_kt = 299.86641293420917
+[limits]
+amax_deg = 135.0
+dmax_nmi = 1.5
+separation_nmi = 1.239045984514765
+[cost]
+turn_weight = 0.05
+deviation_weight = 0.0
+[search]
+neighborhood = 16
+time_slots = 8
+[[weather]]
+circle = { center = [3.2919385842253646, 2.0249026560458914], radius_nmi = 1.1876838458363275 }
+velocity_kt = [0.0, 82.0036781242647]
+[[traffic]]
+position = [4.33528974193028, 1.9279562137009258]
+velocity_kt = [0.0, -216.80381807538544]"#,
+    );
+    let ck = Checker::new(&s);
+    let rules = Rules::for_scenario(&s);
+    let slots = Slots {
+        step_s: s.search.time_step_s,
+        slots: s.search.time_slots as usize,
+        quantum_nmi: rules.table.quantum_nmi(),
+    };
+    let reference = naive_dijkstra(&ck, slots).expect("a route");
+    let planned = plan(&rules, false).expect("fits").route.expect("a route");
+    assert!(
+        (reference.cost - planned.cost).abs() <= COST_TOL,
+        "reference {} {:?} vs planner {} {:?}",
+        reference.cost,
+        reference.cells,
+        planned.cost,
+        planned.cells
+    );
+    assert!(ck.check_route(&planned.cells).ok());
+}
+
 fn scenario(extra: &str) -> Scenario {
     let text = format!("name = \"hand\"\n{extra}");
     Scenario::from_toml("hand", &text).unwrap_or_else(|e| panic!("{e}\n{text}"))

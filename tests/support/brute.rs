@@ -79,11 +79,29 @@ pub fn bellman_ford(ck: &Checker) -> Option<f64> {
     best.is_finite().then_some(best)
 }
 
-/// How the planner discretises time, as documented.
+/// How the planner discretises time, as documented: slots of `step_s`,
+/// the last holding every later arrival, and each move flown at its length
+/// rounded up to a multiple of the move table's power-of-two quantum (0:
+/// none), which is what the planner's times and costs add up. (Arrival
+/// times often fall exactly on a slot's edge, as a slot is often half a
+/// cell's flight: a time worked out from exact lengths can then fall in
+/// the slot before the planner's.)
 #[derive(Clone, Copy, Debug)]
 pub struct Slots {
     pub step_s: f64,
     pub slots: usize,
+    pub quantum_nmi: f64,
+}
+
+impl Slots {
+    /// The length the planner flies a move of `(dx, dy)` cells at, nmi.
+    fn flown(&self, (dx, dy): (i32, i32), cell_nmi: f64) -> f64 {
+        let exact = ((dx * dx + dy * dy) as f64).sqrt() * cell_nmi;
+        if self.quantum_nmi == 0.0 {
+            return exact;
+        }
+        (exact / self.quantum_nmi).ceil() * self.quantum_nmi
+    }
 }
 
 /// A label: cost, time, and whether it has been extended.
@@ -160,11 +178,12 @@ pub fn naive_dijkstra(ck: &Checker, slots: Slots) -> Option<DijkstraResult> {
             if !ck.turn_ok(turn) {
                 continue;
             }
-            let t2 = t + f.len / ck.speed_nmi_s;
+            let len = slots.flown(d, ck.grid.cell_nmi);
+            let t2 = t + len / ck.speed_nmi_s;
             if !ck.timed_broken(a, t, ck.centre(f.to), t2).is_empty() {
                 continue;
             }
-            let g2 = g + ck.move_cost(f.len, turn, f.dev);
+            let g2 = g + ck.move_cost(len, turn, f.dev);
             let rel = (t2 - t_lb(f.to)) / slots.step_s;
             let slot = (rel.max(0.0).floor() as usize).min(slots.slots - 1);
             let key = (f.to, if keep_heading { k } else { 0 }, slot);
