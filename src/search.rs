@@ -344,6 +344,19 @@ impl Labels {
         }
     }
 
+    /// [`Self::h`] without working anything out: `None` where the reverse
+    /// search has not closed the cell yet.
+    fn known_h(&self, rules: &Rules, at: (i64, i64)) -> Option<f64> {
+        match self.to_goal {
+            None => Some(0.0),
+            Some(_) if self.around => {
+                let cell = rules.grid.id(at.0 as u32, at.1 as u32);
+                self.reverse.known(cell)
+            }
+            Some(d) => Some(d.at(at.0, at.1)),
+        }
+    }
+
     /// Counts an expansion of `state` (in `cell`, at `t`, reached at cost
     /// `g`) and, when recording (`last`), starts its record.
     fn begin(
@@ -891,15 +904,8 @@ impl Search {
     /// ([`crate::reverse`]), known once the search has reached the cell
     /// (`None` before; infinite where no way leads to the goal).
     pub fn h(&self, cell: CellId) -> Option<f64> {
-        let l = &self.labels;
-        match l.to_goal {
-            None => Some(0.0),
-            Some(_) if l.around => l.reverse.known(cell),
-            Some(d) => {
-                let (c, r) = self.rules.grid.col_row(cell);
-                Some(d.at(c as i64, r as i64))
-            }
-        }
+        let (c, r) = self.rules.grid.col_row(cell);
+        self.labels.known_h(&self.rules, (c as i64, r as i64))
     }
 
     /// Makes the next [`Search::reset`] work H out afresh, even for rules
