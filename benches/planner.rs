@@ -11,7 +11,7 @@
 //!   corridor, turn and deviation weights; the peer searches the same
 //!   (cell, heading) states with the same successor function
 //!   (`Rules::check`), costs (fixed-point, 1e9 per nmi) and H (the least
-//!   cost around the static obstacles, `skyroute::reverse`, which both
+//!   cost around the static obstacles, `skyroute_core::reverse`, which both
 //!   work out as lazily).
 //! - `traffic/*`: one full replan of the paper's case 1, and of a 30 x 30
 //!   case with 20 crossing aircraft and moving weather: the search alone,
@@ -26,11 +26,11 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use pathfinding::prelude::astar;
-use skyroute::movingai::{self, Query, Runner};
-use skyroute::reverse::ReverseDistance;
-use skyroute::rules::Rules;
-use skyroute::scenario::Scenario;
-use skyroute::search::{JumpPoints, Search};
+use skyroute_core::movingai::{self, Query, Runner};
+use skyroute_core::reverse::ReverseDistance;
+use skyroute_core::rules::Rules;
+use skyroute_core::scenario::Scenario;
+use skyroute_core::search::{JumpPoints, Search};
 use std::cell::{Cell, RefCell};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -384,7 +384,7 @@ fn headings_all(c: &mut Criterion) {
 // Traffic: a full replan, as a hotkey does.
 
 fn crowded() -> Scenario {
-    let spec = skyroute::random::RandomSpec {
+    let spec = skyroute_core::random::RandomSpec {
         seed: 20,
         cols: 30,
         rows: 30,
@@ -392,12 +392,12 @@ fn crowded() -> Scenario {
         weather: 3,
         traffic: 20,
     };
-    skyroute::random::random_scenario(&spec).expect("a crowded scenario with a route")
+    skyroute_core::random::random_scenario(&spec).expect("a crowded scenario with a route")
 }
 
 fn traffic_all(c: &mut Criterion) {
     use skyroute::ui::app::{Action, App, update};
-    let case1 = Scenario::from_toml("case1", skyroute::scenario::CASE1_TOML).unwrap();
+    let case1 = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).unwrap();
     for (name, s) in [("traffic/case1", case1), ("traffic/20-aircraft", crowded())] {
         let rules = Rules::for_scenario(&s);
         let mut search = Search::new(rules.clone(), false).expect("search");
@@ -445,7 +445,7 @@ fn render_all(c: &mut Criterion) {
         render::{Look, render},
         theme::ColorMode,
     };
-    let s = Scenario::from_toml("case1", skyroute::scenario::CASE1_TOML).unwrap();
+    let s = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).unwrap();
     let app = App::new(s, None).unwrap();
     let look = Look {
         ascii: false,

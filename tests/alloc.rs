@@ -2,9 +2,9 @@
 //! array, the open list and the expansion record are reused by `reset`.
 //! A counting allocator watches a second run of the same queries.
 
-use skyroute::rules::Rules;
-use skyroute::scenario::{CASE1_TOML, Scenario};
-use skyroute::search::{JumpPoints, Search, Step};
+use skyroute_core::rules::Rules;
+use skyroute_core::scenario::{CASE1_TOML, Scenario};
+use skyroute_core::search::{JumpPoints, Search, Step};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 

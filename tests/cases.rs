@@ -2,10 +2,10 @@
 //! and each shows the rule it was made for binding: the route with the limit
 //! differs from, and costs more than, the route without it.
 
-use skyroute::plan::{Plan, plan, relaxations};
-use skyroute::rules::Rules;
-use skyroute::scenario::Scenario;
-use skyroute::simulation::fly;
+use skyroute_core::plan::{Plan, plan, relaxations};
+use skyroute_core::rules::Rules;
+use skyroute_core::scenario::Scenario;
+use skyroute_core::simulation::fly;
 use std::path::Path;
 
 fn load(name: &str) -> Scenario {
@@ -25,7 +25,7 @@ fn cost(p: &Plan) -> f64 {
 
 /// The largest turn at any waypoint of a plan's route, initial heading included.
 fn max_turn(s: &Scenario, p: &Plan) -> f64 {
-    use skyroute::geometry::{angle_between_deg, heading_vec};
+    use skyroute_core::geometry::{angle_between_deg, heading_vec};
     let cells = &p.route.as_ref().unwrap().cells;
     let mut dirs: Vec<_> = s
         .aircraft
@@ -48,7 +48,7 @@ fn case1_plans_and_keeps_separation_from_sia318() {
     let s = load("case1.toml");
     assert_eq!(
         s,
-        Scenario::from_toml("embedded", skyroute::scenario::CASE1_TOML).unwrap()
+        Scenario::from_toml("embedded", skyroute_core::scenario::CASE1_TOML).unwrap()
     );
     let p = plan_of(&s);
     let sep = p.min_separation.as_ref().expect("case 1 has traffic");
@@ -132,7 +132,7 @@ fn no_route_says_why_and_what_would_help() {
     let rules = Rules::for_scenario(&s);
     let p = plan(&rules, false).unwrap();
     assert!(!p.found());
-    assert!(p.stats.rejected_by(skyroute::rules::Rule::Dmax) > 0);
+    assert!(p.stats.rejected_by(skyroute_core::rules::Rule::Dmax) > 0);
     let r = relaxations(&rules, false).unwrap();
     let d = r
         .dmax_nmi

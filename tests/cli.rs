@@ -210,11 +210,12 @@ fn random_is_reproducible_and_plannable() {
     assert_eq!(a.stdout, b.stdout, "same seed, same scenario");
     let other = skyroute(&["random", "--seed", "8"]);
     assert_ne!(a.stdout, other.stdout);
-    let s = skyroute::scenario::Scenario::from_bytes("random", &a.stdout).unwrap();
+    let s = skyroute_core::scenario::Scenario::from_bytes("random", &a.stdout).unwrap();
     assert_eq!(s.restricted.len(), 6);
     assert_eq!(s.weather.len(), 2);
     assert_eq!(s.traffic.len(), 3);
-    let p = skyroute::plan::plan(&skyroute::rules::Rules::for_scenario(&s), false).unwrap();
+    let p =
+        skyroute_core::plan::plan(&skyroute_core::rules::Rules::for_scenario(&s), false).unwrap();
     assert!(p.found());
 }
 

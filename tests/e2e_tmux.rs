@@ -154,8 +154,9 @@ fn a_person_opens_changes_amax_and_quits() {
 #[test]
 #[ignore = "run in a terminal by a_panic_in_the_ui_gives_the_terminal_back"]
 fn panicking_ui() {
-    let s = skyroute::scenario::Scenario::from_toml("case1", skyroute::scenario::CASE1_TOML)
-        .expect("case 1");
+    let s =
+        skyroute_core::scenario::Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML)
+            .expect("case 1");
     let mut app = skyroute::ui::app::App::new(s, None).expect("an app");
     app.notes.clear();
     let look = skyroute::ui::render::Look {

@@ -1,10 +1,10 @@
 //! The planner against the Moving AI Lab benchmarks: every query's length
 //! must be the optimal one the scenario file gives.
 
-use skyroute::movingai::{
+use skyroute_core::movingai::{
     self, Query, RunOptions, Runner, ScenRun, load_map, load_scen, run_queries, run_scen,
 };
-use skyroute::search::JumpPoints;
+use skyroute_core::search::JumpPoints;
 use std::path::{Path, PathBuf};
 
 fn data() -> PathBuf {

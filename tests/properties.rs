@@ -21,11 +21,11 @@ mod support;
 
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
-use skyroute::airspace::CellId;
-use skyroute::plan::{Plan, plan};
-use skyroute::rules::{Rule, Rules};
-use skyroute::scenario::Scenario;
-use skyroute::search::{Outcome, Search, Step};
+use skyroute_core::airspace::CellId;
+use skyroute_core::plan::{Plan, plan};
+use skyroute_core::rules::{Rule, Rules};
+use skyroute_core::scenario::Scenario;
+use skyroute_core::search::{Outcome, Search, Step};
 use support::brute::{Slots, bellman_ford, naive_dijkstra};
 use support::checker::{Broken, Checker};
 use support::scengen::{Spec, dynamic_spec, static_spec};

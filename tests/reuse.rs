@@ -5,9 +5,9 @@
 //! stepped search's, whatever steps came before `run`; plans that may jump
 //! give the same cost; A* and Dijkstra agree.
 
-use skyroute::rules::Rules;
-use skyroute::scenario::Scenario;
-use skyroute::search::{JumpPoints, Search, Step};
+use skyroute_core::rules::Rules;
+use skyroute_core::scenario::Scenario;
+use skyroute_core::search::{JumpPoints, Search, Step};
 
 struct Rng(u64);
 impl Rng {
@@ -211,9 +211,9 @@ fn plan_of(rules: &Rules) -> (Option<(Vec<u32>, u64)>, u64) {
 
 #[test]
 fn rules_after_a_change_share_the_compiled_airspace_only_where_it_is_the_same() {
-    use skyroute::geometry::{Shape, v2};
-    use skyroute::moves::Neighborhood;
-    let s0 = Scenario::from_toml("case1", skyroute::scenario::CASE1_TOML).expect("case 1");
+    use skyroute_core::geometry::{Shape, v2};
+    use skyroute_core::moves::Neighborhood;
+    let s0 = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).expect("case 1");
     let known = Rules::for_scenario(&s0);
     type Change = fn(&mut Scenario);
     let same: [(&str, Change); 6] = [
@@ -271,12 +271,12 @@ fn rules_after_a_change_share_the_compiled_airspace_only_where_it_is_the_same() 
 }
 
 /// A search that goes on with the last query's H (the reverse search of
-/// `skyroute::reverse`, kept while the static costs are the same) plans
+/// `skyroute_core::reverse`, kept while the static costs are the same) plans
 /// as a fresh search, bit for bit and count for count; and works H out
 /// afresh wherever a change touches what H depends on.
 #[test]
 fn a_search_keeps_h_only_while_the_static_costs_are_the_same() {
-    use skyroute::geometry::v2;
+    use skyroute_core::geometry::v2;
     let base = {
         let text = std::fs::read_to_string(concat!(
             env!("CARGO_MANIFEST_DIR"),

@@ -7,7 +7,7 @@
 //! follow the text when it is edited.
 
 use proptest::prelude::*;
-use skyroute::scenario::{CASE1_TOML, LoadError, Scenario};
+use skyroute_core::scenario::{CASE1_TOML, LoadError, Scenario};
 
 /// A small valid scenario: a 10 x 10 grid of 2 nmi cells, start at the
 /// south-west corner cell, goal at the north-east one.
@@ -648,8 +648,8 @@ fn gate_in_weather_at_t0() {
 fn start_equal_to_goal_is_a_zero_length_route() {
     let s = load(&with("goal = [19.0, 19.0]", "goal = [1.0, 1.0]"));
     assert_eq!(s.aircraft.start, s.aircraft.goal);
-    let rules = skyroute::rules::Rules::for_scenario(&s);
-    let plan = skyroute::plan::plan(&rules, false).expect("a small grid");
+    let rules = skyroute_core::rules::Rules::for_scenario(&s);
+    let plan = skyroute_core::plan::plan(&rules, false).expect("a small grid");
     let route = plan.route.expect("a route");
     assert_eq!(route.cells.len(), 1);
     assert_eq!(route.cost, 0.0);

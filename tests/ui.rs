@@ -5,11 +5,11 @@
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::style::Color;
-use skyroute::scenario::Scenario;
 use skyroute::ui::app::{Action, App, Dir, Mode, save_atomic, update};
 use skyroute::ui::keymap::{BINDINGS, Key, bindings_of, lookup, parse_keys};
 use skyroute::ui::render::{Look, buffer_text, render};
 use skyroute::ui::theme::{ColorMode, Layer, RESTRICTED_RGB, ROUTE_RGB, WEATHER_RGB};
+use skyroute_core::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
 fn path(name: &str) -> PathBuf {
@@ -158,8 +158,8 @@ fn the_inspector_notes_what_a_replan_rejected_however_it_ran() {
 
 #[test]
 fn replan_compiles_a_scenario_edited_in_place() {
-    use skyroute::airspace::{Area, AreaKind};
-    use skyroute::geometry::{Rect, Shape, v2};
+    use skyroute_core::airspace::{Area, AreaKind};
+    use skyroute_core::geometry::{Rect, Shape, v2};
     let mut a = app("case1.toml");
     let before = a.plan.plan.route.clone().expect("a route");
     // A wall across the grid between the gates, but for a gap at the top.
@@ -172,8 +172,8 @@ fn replan_compiles_a_scenario_edited_in_place() {
         }),
     });
     a.replan("edited");
-    let rules = skyroute::rules::Rules::for_scenario(&a.scenario);
-    let fresh = skyroute::plan::plan(&rules, false).expect("plans");
+    let rules = skyroute_core::rules::Rules::for_scenario(&a.scenario);
+    let fresh = skyroute_core::plan::plan(&rules, false).expect("plans");
     assert_eq!(
         a.plan.plan.route.as_ref().map(|r| &r.cells),
         fresh.route.as_ref().map(|r| &r.cells)
@@ -277,8 +277,11 @@ fn amax_change_replans_and_keeps_a_ghost() {
     let ghost = a.ghost.as_ref().expect("the previous plan is kept");
     assert!((ghost.plan.terms.unwrap().total - before).abs() < 1e-12);
     // The same planner as the command line.
-    let p =
-        skyroute::plan::plan(&skyroute::rules::Rules::for_scenario(&a.scenario), false).unwrap();
+    let p = skyroute_core::plan::plan(
+        &skyroute_core::rules::Rules::for_scenario(&a.scenario),
+        false,
+    )
+    .unwrap();
     assert_eq!(
         p.route.unwrap().cells,
         a.plan.plan.route.as_ref().unwrap().cells
@@ -654,7 +657,7 @@ fn the_readme_lists_every_key() {
 #[test]
 fn a_large_map_zoomed_out_shows_its_density_and_pans() {
     let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/movingai/random512-25-0.map");
-    let s = skyroute::movingai::load_map(&map).unwrap();
+    let s = skyroute_core::movingai::load_map(&map).unwrap();
     let mut a = App::new(s, None).unwrap();
     a.show_timings = false;
     let f = frame(&a, 120, 40);

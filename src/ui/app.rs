@@ -2,14 +2,14 @@
 //! applies an action to the state. Nothing here draws or reads the terminal:
 //! the tests drive it with actions alone.
 
-use crate::airspace::{Area, AreaKind, CellId};
-use crate::geometry::{Shape, Vec2};
-use crate::plan::{Plan, Relaxations, relaxations};
-use crate::random::{RandomSpec, random_scenario};
-use crate::rules::{Rule, Rules};
-use crate::scenario::Scenario;
-use crate::search::{JumpPoints, Outcome, Search, Step};
-use crate::simulation::Simulator;
+use skyroute_core::airspace::{Area, AreaKind, CellId};
+use skyroute_core::geometry::{Shape, Vec2};
+use skyroute_core::plan::{Plan, Relaxations, relaxations};
+use skyroute_core::random::{RandomSpec, random_scenario};
+use skyroute_core::rules::{Rule, Rules};
+use skyroute_core::scenario::Scenario;
+use skyroute_core::search::{JumpPoints, Outcome, Search, Step};
+use skyroute_core::simulation::Simulator;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -821,17 +821,20 @@ pub fn rejections(note: &CellNote) -> Vec<(Rule, u32)> {
 
 /// The best label the search holds for a cell (over headings and slots):
 /// its cost, and whether that state was expanded.
-pub fn best_label(search: &Search, cell: CellId) -> Option<(crate::search::StateId, f64, bool)> {
+pub fn best_label(
+    search: &Search,
+    cell: CellId,
+) -> Option<(skyroute_core::search::StateId, f64, bool)> {
     if cell == search.rules().start
-        && let Some((g, closed)) = search.label(crate::search::START)
+        && let Some((g, closed)) = search.label(skyroute_core::search::START)
     {
-        return Some((crate::search::START, g, closed));
+        return Some((skyroute_core::search::START, g, closed));
     }
     let per_cell = search.states_per_cell();
     let base = cell as usize * per_cell;
     (base..base + per_cell)
         .filter_map(|s| {
-            let id = s as crate::search::StateId;
+            let id = s as skyroute_core::search::StateId;
             search.label(id).map(|(g, closed)| (id, g, closed))
         })
         .min_by(|a, b| a.1.total_cmp(&b.1))

@@ -5,13 +5,13 @@
 use super::app::{App, Mode, PlanView, airplane, best_label, rejections};
 use super::keymap::{BINDINGS, bindings_of};
 use super::theme::{ColorMode, Layer, cursor_style, dim, layer_style, strong, warn};
-use crate::airspace::CellId;
-use crate::geometry::{Rect as NmiRect, TOUCH_EPS, cell_rect, point_segment_distance};
-use crate::rules::Rule;
 use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget, Wrap};
+use skyroute_core::airspace::CellId;
+use skyroute_core::geometry::{Rect as NmiRect, TOUCH_EPS, cell_rect, point_segment_distance};
+use skyroute_core::rules::Rule;
 
 /// The narrowest the side panel gets.
 const PANEL_MIN: u16 = 40;
@@ -176,7 +176,8 @@ pub fn layers(app: &App) -> Vec<Layer> {
         let r = shrink(cell_rect(col, row, g.cell_nmi));
         if rules.static_obstacles().is_restricted_cell(c)
             || app.scenario.restricted.iter().any(|a| {
-                !matches!(a.shape, crate::geometry::Shape::Cells { .. }) && a.shape.meets_rect(&r)
+                !matches!(a.shape, skyroute_core::geometry::Shape::Cells { .. })
+                    && a.shape.meets_rect(&r)
             })
         {
             put(&mut out, c, Layer::Restricted);
@@ -221,7 +222,7 @@ pub fn layers(app: &App) -> Vec<Layer> {
         put(&mut out, app.search.last_expansion().cell, Layer::Current);
     }
     // Traffic and its separation ring.
-    let traffic: Vec<crate::airspace::Traffic> = match app.playback.as_ref() {
+    let traffic: Vec<skyroute_core::airspace::Traffic> = match app.playback.as_ref() {
         Some(p) => p.sim.forecast().1.to_vec(),
         None => app.scenario.traffic.clone(),
     };
@@ -252,7 +253,7 @@ pub fn layers(app: &App) -> Vec<Layer> {
 
 /// The weather the map shows: the flight's forecast in force, or the
 /// scenario's at t = 0.
-fn weather_in_force(app: &App) -> &[crate::airspace::Weather] {
+fn weather_in_force(app: &App) -> &[skyroute_core::airspace::Weather] {
     match app.playback.as_ref() {
         Some(p) => p.sim.forecast().0,
         None => &app.scenario.weather,
@@ -424,8 +425,8 @@ fn render_panel(app: &App, look: Look, area: Rect, scale: Scale, buf: &mut Buffe
     ]));
     if app.steps > 0 && !app.search.is_done() {
         let e = app.search.last_expansion();
-        let t = if e.state == crate::search::START {
-            crate::rules::Terms::default()
+        let t = if e.state == skyroute_core::search::START {
+            skyroute_core::rules::Terms::default()
         } else {
             app.rules.terms(&app.search.route_to(e.state).cells)
         };

@@ -1,10 +1,10 @@
 //! The plan and flight reports the commands print: text for people, JSON and
 //! GeoJSON for scripts.
 
-use crate::plan::{Plan, Relaxations, Separation, positions};
-use crate::rules::{Rule, Rules};
-use crate::simulation::Flight;
 use serde_json::{Value, json};
+use skyroute_core::plan::{Plan, Relaxations, Separation, positions};
+use skyroute_core::rules::{Rule, Rules};
+use skyroute_core::simulation::Flight;
 use std::fmt::Write;
 
 fn round(x: f64, places: i32) -> f64 {
@@ -123,7 +123,7 @@ fn closest_line(s: &mut String, sep: Option<&Separation>) {
 fn track_lines(
     s: &mut String,
     what: &str,
-    pts: impl Iterator<Item = (crate::geometry::Vec2, f64)>,
+    pts: impl Iterator<Item = (skyroute_core::geometry::Vec2, f64)>,
 ) {
     let _ = writeln!(s, "{what} (x nmi, y nmi, t s):");
     for (p, t) in pts {

@@ -21,7 +21,7 @@ pub const MAX_GRID_SIDE: u32 = 4096;
 pub const MAX_TIME_SLOTS: u32 = 64;
 
 /// The paper's case 1, embedded so that `skyroute` runs from any folder.
-pub const CASE1_TOML: &str = include_str!("../scenarios/case1.toml");
+pub const CASE1_TOML: &str = include_str!("../../scenarios/case1.toml");
 
 // ---------------------------------------------------------------------------
 // The domain.

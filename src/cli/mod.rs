@@ -3,13 +3,15 @@
 //!
 //! Exit codes: 0 success, 2 bad input or usage, 3 no route.
 
-use crate::plan::{plan, relaxations};
-use crate::random::{RandomSpec, random_scenario};
-use crate::report;
-use crate::rules::Rules;
-use crate::scenario::Scenario;
-use crate::simulation::fly;
+pub mod movingai;
+pub mod report;
+
 use clap::{Parser, Subcommand, ValueEnum};
+use skyroute_core::plan::{plan, relaxations};
+use skyroute_core::random::{RandomSpec, random_scenario};
+use skyroute_core::rules::Rules;
+use skyroute_core::scenario::Scenario;
+use skyroute_core::simulation::fly;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -94,7 +96,7 @@ pub enum Command {
     },
     /// Run every query of a Moving AI benchmark scenario file and check the
     /// optimal lengths (exit 1 on any mismatch).
-    Movingai(crate::movingai::MovingAiArgs),
+    Movingai(movingai::MovingAiArgs),
     /// Print a random scenario (seeded, reproducible) that has a route.
     Random {
         #[arg(long)]
@@ -209,7 +211,7 @@ fn tui_scenario(args: &TuiArgs) -> Result<(Scenario, Option<PathBuf>), ExitCode>
     match &args.file {
         Some(f) => load(f).map(|s| (s, Some(f.clone()))),
         None => Ok((
-            Scenario::from_toml("case1.toml (embedded)", crate::scenario::CASE1_TOML)
+            Scenario::from_toml("case1.toml (embedded)", skyroute_core::scenario::CASE1_TOML)
                 .expect("the embedded case 1 is valid"),
             None,
         )),
@@ -253,7 +255,7 @@ pub fn run(cli: Cli) -> ExitCode {
     };
     match command {
         Command::Tui(args) => run_tui(args),
-        Command::Movingai(args) => crate::movingai::run_cli(&args),
+        Command::Movingai(args) => movingai::run_cli(&args),
         Command::Render {
             file,
             size,
@@ -374,12 +376,12 @@ pub fn run(cli: Cli) -> ExitCode {
             weather,
             traffic,
         } => {
-            if !(1..=crate::scenario::MAX_GRID_SIDE).contains(&cols)
-                || !(1..=crate::scenario::MAX_GRID_SIDE).contains(&rows)
+            if !(1..=skyroute_core::scenario::MAX_GRID_SIDE).contains(&cols)
+                || !(1..=skyroute_core::scenario::MAX_GRID_SIDE).contains(&rows)
             {
                 return usage_error(format!(
                     "--cols and --rows: expected 1 to {} cells",
-                    crate::scenario::MAX_GRID_SIDE
+                    skyroute_core::scenario::MAX_GRID_SIDE
                 ));
             }
             let spec = RandomSpec {
@@ -398,7 +400,7 @@ pub fn run(cli: Cli) -> ExitCode {
                 None => {
                     eprintln!(
                         "skyroute: no draw of {} for seed {seed} had a route; use fewer obstacles",
-                        crate::random::MAX_DRAWS
+                        skyroute_core::random::MAX_DRAWS
                     );
                     ExitCode::from(3)
                 }

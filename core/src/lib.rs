@@ -1,0 +1,69 @@
+//! skyroute: safe, fuel-efficient routes for a civil airplane across a gridded
+//! airspace, by the constrained A* of Xie and Zhong, "Path planning for civil
+//! airplanes based on A*" (NTU ATMRI), and beyond.
+//!
+//! This is the planning library, with no terminal or command-line
+//! dependency; the `skyroute` binary builds its terminal UI and commands on
+//! it. Its modules:
+//! - [`geometry`]: points, shapes, exact segment and closest-approach tests;
+//! - [`airspace`]: the grid, static areas, weather and traffic;
+//! - [`scenario`]: the TOML scenario format and its validation;
+//! - [`moves`]: the 8/16/32 move directions and their cell footprints;
+//! - [`rules`]: the rules a move must obey and the cost of a route;
+//! - [`search`]: the A* stepper over (cell, heading, time slot) states;
+//! - [`queue`]: its open lists, a radix heap and Dial's buckets;
+//! - [`reverse`]: H around the static obstacles, by a reverse resumable A*;
+//! - [`jump`]: jump point search, for the plain 8-direction case;
+//! - [`plan`]: one-shot planning and why there is no route;
+//! - [`simulation`]: flying a route and replanning on forecast updates;
+//! - [`random`]: seeded random scenarios.
+//!
+//! # Example
+//! Plan the paper's case 1 (embedded in the crate) and check the route keeps
+//! its separation from the crossing traffic:
+//! ```
+//! use skyroute_core::{plan::plan, rules::Rules, scenario::{Scenario, CASE1_TOML}};
+//!
+//! let scenario = Scenario::from_toml("case1.toml", CASE1_TOML).unwrap();
+//! let rules = Rules::for_scenario(&scenario);
+//! let p = plan(&rules, false).unwrap(); // `true` for Dijkstra (H = 0)
+//! let route = p.route.expect("case 1 has a route");
+//! assert_eq!(route.cells[0], rules.start);
+//! assert_eq!(*route.cells.last().unwrap(), rules.goal);
+//! assert!(p.min_separation.unwrap().distance_nmi >= scenario.limits.separation_nmi);
+//! // F = G + A + D at the goal, where H = 0.
+//! let t = p.terms.unwrap();
+//! assert!((t.total - (t.distance_nmi + t.turn_cost + t.deviation_cost)).abs() < 1e-9);
+//! ```
+//!
+//! The same route, one expansion at a time:
+//! ```
+//! use skyroute_core::{rules::Rules, scenario::{Scenario, CASE1_TOML}, search::{Search, Step}};
+//!
+//! let rules = Rules::for_scenario(&Scenario::from_toml("case1", CASE1_TOML).unwrap());
+//! let mut search = Search::new(rules, false).unwrap();
+//! let mut steps = 0;
+//! loop {
+//!     match search.step() {
+//!         Step::Expanded(e) => { steps += 1; assert!(e.successors.len() <= 16); }
+//!         Step::Found => break,
+//!         Step::Exhausted => unreachable!("case 1 has a route"),
+//!     }
+//! }
+//! assert_eq!(steps as u64, search.stats().expanded);
+//! assert!(search.route().is_some());
+//! ```
+
+pub mod airspace;
+pub mod geometry;
+pub mod jump;
+pub mod moves;
+pub mod movingai;
+pub mod plan;
+pub mod queue;
+pub mod random;
+pub mod reverse;
+pub mod rules;
+pub mod scenario;
+pub mod search;
+pub mod simulation;
