@@ -11,7 +11,7 @@
 //!   corridor, turn and deviation weights; the peer searches the same
 //!   (cell, heading) states with the same successor function
 //!   (`Rules::check`), costs (fixed-point, 1e9 per nmi) and H (the least
-//!   cost around the static obstacles, `skyroute_core::reverse`, which both
+//!   cost around the static obstacles, `skyroute_core::heuristic::around_obstacles`, which both
 //!   work out as lazily).
 //! - `traffic/*`: one full replan of the paper's case 1, and of a 30 x 30
 //!   case with 20 crossing aircraft and moving weather: the search alone,
@@ -26,8 +26,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use pathfinding::prelude::astar;
+use skyroute_core::heuristic::around_obstacles::ReverseDistance;
 use skyroute_core::movingai::{self, Query, Runner};
-use skyroute_core::reverse::ReverseDistance;
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
 use skyroute_core::search::{JumpPoints, Search};

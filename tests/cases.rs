@@ -25,7 +25,7 @@ fn cost(p: &Plan) -> f64 {
 
 /// The largest turn at any waypoint of a plan's route, initial heading included.
 fn max_turn(s: &Scenario, p: &Plan) -> f64 {
-    use skyroute_core::geometry::{angle_between_deg, heading_vec};
+    use skyroute_core::model::geometry::{angle_between_deg, heading_vec};
     let cells = &p.route.as_ref().unwrap().cells;
     let mut dirs: Vec<_> = s
         .aircraft

@@ -131,7 +131,7 @@ fn jumping_is_off_where_it_would_not_be_exact() {
     let search = Search::new(Rules::for_scenario(&case1), false).unwrap();
     assert!(!search.can_jump(), "16 directions, headings, traffic");
     let mut s = case1.clone();
-    s.search.neighborhood = skyroute_core::moves::Neighborhood::N8;
+    s.search.neighborhood = skyroute_core::model::moves::Neighborhood::N8;
     s.limits.amax_deg = 180.0;
     s.limits.dmax_nmi = None;
     s.cost.turn_weight = 0.0;
@@ -162,7 +162,7 @@ fn plans_jump_only_where_enough_cells_are_open() {
     let mut search = Search::new(Rules::for_scenario(&sc), false).unwrap();
     let share = search.rules().static_obstacles().jump_bits().open_share();
     assert_eq!(share, 0.0);
-    assert!(share < skyroute_core::jump::OPEN_SHARE_TO_JUMP);
+    assert!(share < skyroute_core::search::jump::OPEN_SHARE_TO_JUMP);
     assert!(
         search.can_jump() && !search.will_jump(),
         "exact, but not worth it"

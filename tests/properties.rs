@@ -21,7 +21,7 @@ mod support;
 
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
-use skyroute_core::airspace::CellId;
+use skyroute_core::model::airspace::CellId;
 use skyroute_core::plan::{Plan, plan};
 use skyroute_core::rules::{Rule, Rules};
 use skyroute_core::scenario::Scenario;

@@ -211,8 +211,8 @@ fn plan_of(rules: &Rules) -> (Option<(Vec<u32>, u64)>, u64) {
 
 #[test]
 fn rules_after_a_change_share_the_compiled_airspace_only_where_it_is_the_same() {
-    use skyroute_core::geometry::{Shape, v2};
-    use skyroute_core::moves::Neighborhood;
+    use skyroute_core::model::geometry::{Shape, v2};
+    use skyroute_core::model::moves::Neighborhood;
     let s0 = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).expect("case 1");
     let known = Rules::for_scenario(&s0);
     type Change = fn(&mut Scenario);
@@ -271,12 +271,12 @@ fn rules_after_a_change_share_the_compiled_airspace_only_where_it_is_the_same() 
 }
 
 /// A search that goes on with the last query's H (the reverse search of
-/// `skyroute_core::reverse`, kept while the static costs are the same) plans
+/// `skyroute_core::heuristic::around_obstacles`, kept while the static costs are the same) plans
 /// as a fresh search, bit for bit and count for count; and works H out
 /// afresh wherever a change touches what H depends on.
 #[test]
 fn a_search_keeps_h_only_while_the_static_costs_are_the_same() {
-    use skyroute_core::geometry::v2;
+    use skyroute_core::model::geometry::v2;
     let base = {
         let text = std::fs::read_to_string(concat!(
             env!("CARGO_MANIFEST_DIR"),

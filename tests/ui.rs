@@ -158,8 +158,8 @@ fn the_inspector_notes_what_a_replan_rejected_however_it_ran() {
 
 #[test]
 fn replan_compiles_a_scenario_edited_in_place() {
-    use skyroute_core::airspace::{Area, AreaKind};
-    use skyroute_core::geometry::{Rect, Shape, v2};
+    use skyroute_core::model::airspace::{Area, AreaKind};
+    use skyroute_core::model::geometry::{Rect, Shape, v2};
     let mut a = app("case1.toml");
     let before = a.plan.plan.route.clone().expect("a route");
     // A wall across the grid between the gates, but for a gap at the top.

@@ -5,18 +5,20 @@
 //! This is the planning library, with no terminal or command-line
 //! dependency; the `skyroute` binary builds its terminal UI and commands on
 //! it. Its modules:
-//! - [`geometry`]: points, shapes, exact segment and closest-approach tests;
-//! - [`airspace`]: the grid, static areas, weather and traffic;
+//! - [`model`]: points, shapes and exact segment and closest-approach tests
+//!   ([`model::geometry`]); the grid, static areas, weather and traffic
+//!   ([`model::airspace`]); the 8/16/32 move directions and their cell
+//!   footprints ([`model::moves`]);
 //! - [`scenario`]: the TOML scenario format and its validation;
-//! - [`moves`]: the 8/16/32 move directions and their cell footprints;
 //! - [`rules`]: the rules a move must obey and the cost of a route;
 //! - [`search`]: the A* stepper over (cell, heading, time slot) states;
-//! - [`queue`]: its open lists, a radix heap and Dial's buckets;
-//! - [`reverse`]: H around the static obstacles, by a reverse resumable A*;
-//! - [`jump`]: jump point search, for the plain 8-direction case;
+//!   its open lists ([`search::queue`]) and jump point search for the plain
+//!   8-direction case ([`search::jump`]);
+//! - [`heuristic`]: H around the static obstacles, by a reverse resumable A*;
 //! - [`plan`]: one-shot planning and why there is no route;
 //! - [`simulation`]: flying a route and replanning on forecast updates;
-//! - [`random`]: seeded random scenarios.
+//! - [`random`]: seeded random scenarios;
+//! - [`movingai`]: the Moving AI Lab benchmark formats and a runner.
 //!
 //! # Example
 //! Plan the paper's case 1 (embedded in the crate) and check the route keeps
@@ -54,15 +56,11 @@
 //! assert!(search.route().is_some());
 //! ```
 
-pub mod airspace;
-pub mod geometry;
-pub mod jump;
-pub mod moves;
+pub mod heuristic;
+pub mod model;
 pub mod movingai;
 pub mod plan;
-pub mod queue;
 pub mod random;
-pub mod reverse;
 pub mod rules;
 pub mod scenario;
 pub mod search;

@@ -2,8 +2,8 @@
 //! and, when there is no route, why: the moves each rule rejected and the
 //! smallest relaxation of each limit alone that gives a route.
 
-use crate::airspace::CellId;
-use crate::geometry::Vec2;
+use crate::model::airspace::CellId;
+use crate::model::geometry::Vec2;
 use crate::rules::{Rules, Terms};
 use crate::search::{Route, Search, SetupError, Stats};
 use std::time::{Duration, Instant};

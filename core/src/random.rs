@@ -8,9 +8,9 @@
 //! whose gates fall in an obstacle, is discarded and the next one is drawn
 //! from the same seed, so every seed gives a scenario that plans.
 
-use crate::airspace::{Area, AreaKind, Grid, Motion, Traffic, Weather};
-use crate::geometry::{Rect, Shape, Vec2, v2};
-use crate::moves::Neighborhood;
+use crate::model::airspace::{Area, AreaKind, Grid, Motion, Traffic, Weather};
+use crate::model::geometry::{Rect, Shape, Vec2, v2};
+use crate::model::moves::Neighborhood;
 use crate::plan::plan;
 use crate::rules::Rules;
 use crate::scenario::{Aircraft, CostWeights, Limits, Scenario, SearchSettings};

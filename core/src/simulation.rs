@@ -9,8 +9,8 @@
 //! scenario's gates. If no route exists under the new forecast, it keeps the
 //! route it has and the flight report says so.
 
-use crate::airspace::{CellId, Traffic, Weather};
-use crate::geometry::{TOUCH_EPS, Vec2, heading_deg};
+use crate::model::airspace::{CellId, Traffic, Weather};
+use crate::model::geometry::{TOUCH_EPS, Vec2, heading_deg};
 use crate::plan::{Separation, plan_with};
 use crate::rules::Rules;
 use crate::scenario::{Scenario, Update};

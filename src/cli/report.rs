@@ -123,7 +123,7 @@ fn closest_line(s: &mut String, sep: Option<&Separation>) {
 fn track_lines(
     s: &mut String,
     what: &str,
-    pts: impl Iterator<Item = (skyroute_core::geometry::Vec2, f64)>,
+    pts: impl Iterator<Item = (skyroute_core::model::geometry::Vec2, f64)>,
 ) {
     let _ = writeln!(s, "{what} (x nmi, y nmi, t s):");
     for (p, t) in pts {

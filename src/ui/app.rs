@@ -2,8 +2,8 @@
 //! applies an action to the state. Nothing here draws or reads the terminal:
 //! the tests drive it with actions alone.
 
-use skyroute_core::airspace::{Area, AreaKind, CellId};
-use skyroute_core::geometry::{Shape, Vec2};
+use skyroute_core::model::airspace::{Area, AreaKind, CellId};
+use skyroute_core::model::geometry::{Shape, Vec2};
 use skyroute_core::plan::{Plan, Relaxations, relaxations};
 use skyroute_core::random::{RandomSpec, random_scenario};
 use skyroute_core::rules::{Rule, Rules};

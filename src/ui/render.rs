@@ -9,8 +9,10 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Borders, Clear, Paragraph, Widget, Wrap};
-use skyroute_core::airspace::CellId;
-use skyroute_core::geometry::{Rect as NmiRect, TOUCH_EPS, cell_rect, point_segment_distance};
+use skyroute_core::model::airspace::CellId;
+use skyroute_core::model::geometry::{
+    Rect as NmiRect, TOUCH_EPS, cell_rect, point_segment_distance,
+};
 use skyroute_core::rules::Rule;
 
 /// The narrowest the side panel gets.
@@ -176,7 +178,7 @@ pub fn layers(app: &App) -> Vec<Layer> {
         let r = shrink(cell_rect(col, row, g.cell_nmi));
         if rules.static_obstacles().is_restricted_cell(c)
             || app.scenario.restricted.iter().any(|a| {
-                !matches!(a.shape, skyroute_core::geometry::Shape::Cells { .. })
+                !matches!(a.shape, skyroute_core::model::geometry::Shape::Cells { .. })
                     && a.shape.meets_rect(&r)
             })
         {
@@ -222,7 +224,7 @@ pub fn layers(app: &App) -> Vec<Layer> {
         put(&mut out, app.search.last_expansion().cell, Layer::Current);
     }
     // Traffic and its separation ring.
-    let traffic: Vec<skyroute_core::airspace::Traffic> = match app.playback.as_ref() {
+    let traffic: Vec<skyroute_core::model::airspace::Traffic> = match app.playback.as_ref() {
         Some(p) => p.sim.forecast().1.to_vec(),
         None => app.scenario.traffic.clone(),
     };
@@ -253,7 +255,7 @@ pub fn layers(app: &App) -> Vec<Layer> {
 
 /// The weather the map shows: the flight's forecast in force, or the
 /// scenario's at t = 0.
-fn weather_in_force(app: &App) -> &[skyroute_core::airspace::Weather] {
+fn weather_in_force(app: &App) -> &[skyroute_core::model::airspace::Weather] {
     match app.playback.as_ref() {
         Some(p) => p.sim.forecast().0,
         None => &app.scenario.weather,

@@ -9,7 +9,7 @@
 //!   cheapest label (cost, then time) and only that label is extended.
 
 use super::checker::{Checker, MoveFacts, P};
-use skyroute_core::airspace::CellId;
+use skyroute_core::model::airspace::CellId;
 use std::collections::{BTreeSet, HashMap};
 
 /// The figures of every (cell, move) that are neither heading- nor

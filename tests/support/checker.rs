@@ -1,5 +1,5 @@
 //! An independent checker of the route rules, written from the contract and
-//! not from `skyroute_core::rules` / `skyroute_core::geometry`.
+//! not from `skyroute_core::rules` / `skyroute_core::model::geometry`.
 //!
 //! Geometry is its own: every polygonal shape (rectangle, polygon, each cell
 //! of a cell set) is a closed polygon tested by a winding number and exact
@@ -14,8 +14,8 @@
 //! broken only when exceeded by more than [`LIMIT_TOL`]; an obstacle is
 //! touched when the distance is at most [`TOUCH_TOL`].
 
-use skyroute_core::airspace::{CellId, Grid, Motion, Traffic, Weather};
-use skyroute_core::geometry::{Shape, Vec2};
+use skyroute_core::model::airspace::{CellId, Grid, Motion, Traffic, Weather};
+use skyroute_core::model::geometry::{Shape, Vec2};
 use skyroute_core::scenario::Scenario;
 use std::fmt;
 use std::ops::{Add, Mul, Sub};

@@ -8,9 +8,11 @@
 //! and the path is looked up in the parsed document to give the line and
 //! column.
 
-use crate::airspace::{Area, AreaKind, Grid, Motion, Traffic, Weather};
-use crate::geometry::{Rect, Shape, TOUCH_EPS, Vec2, polygon_area, polygon_self_intersects, v2};
-use crate::moves::Neighborhood;
+use crate::model::airspace::{Area, AreaKind, Grid, Motion, Traffic, Weather};
+use crate::model::geometry::{
+    Rect, Shape, TOUCH_EPS, Vec2, polygon_area, polygon_self_intersects, v2,
+};
+use crate::model::moves::Neighborhood;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
@@ -21,7 +23,7 @@ pub const MAX_GRID_SIDE: u32 = 4096;
 pub const MAX_TIME_SLOTS: u32 = 64;
 
 /// The paper's case 1, embedded so that `skyroute` runs from any folder.
-pub const CASE1_TOML: &str = include_str!("../../scenarios/case1.toml");
+pub const CASE1_TOML: &str = include_str!("../../../scenarios/case1.toml");
 
 // ---------------------------------------------------------------------------
 // The domain.

@@ -15,11 +15,11 @@
 //! Its cost is `length + turn_weight * turn_deg + deviation_weight * length *
 //! deviation(end node)`, all in nmi-equivalents.
 
-use crate::airspace::{CellId, Grid, Traffic, TrafficBound, Weather, WeatherBound};
-use crate::geometry::{
+use crate::model::airspace::{CellId, Grid, Traffic, TrafficBound, Weather, WeatherBound};
+use crate::model::geometry::{
     Shape, TOUCH_EPS, Vec2, angle_between_deg, heading_vec, point_segment_distance, v2,
 };
-use crate::moves::{Moves, Neighborhood};
+use crate::model::moves::{Moves, Neighborhood};
 use crate::scenario::{CostWeights, Limits, Scenario};
 use std::sync::Arc;
 
@@ -95,7 +95,7 @@ pub struct StaticObstacles {
     masks: Masks,
     /// The free cells as bits, for jump point search, made when first
     /// asked for.
-    jump_bits: std::sync::OnceLock<crate::jump::JumpBits>,
+    jump_bits: std::sync::OnceLock<crate::search::jump::JumpBits>,
     /// The grid they were compiled for.
     grid: Grid,
 }
@@ -157,11 +157,11 @@ impl StaticObstacles {
         }
     }
 
-    /// The free cells as bits ([`crate::jump::JumpBits`]) of the grid
+    /// The free cells as bits ([`crate::search::jump::JumpBits`]) of the grid
     /// these obstacles were compiled for.
-    pub fn jump_bits(&self) -> &crate::jump::JumpBits {
+    pub fn jump_bits(&self) -> &crate::search::jump::JumpBits {
         self.jump_bits
-            .get_or_init(|| crate::jump::JumpBits::new(&self.grid, self))
+            .get_or_init(|| crate::search::jump::JumpBits::new(&self.grid, self))
     }
 
     /// Whether a cell is an obstacle cell of the restricted layer.
@@ -334,7 +334,7 @@ pub struct MoveStep {
 /// A* on plain rules adds and compares costs as whole numbers of quanta
 /// (G in 49 bits of an 8-byte record, H in quanta: the octile distance
 /// exactly, the straight line rounded down, [`GoalDistance::at_quanta`];
-/// F exact, [`crate::queue::RadixHeap::set_exact`]). The quantum is below
+/// F exact, [`crate::search::queue::RadixHeap::set_exact`]). The quantum is below
 /// 2^-22 of a cell's width on the largest grid (4096 x 4096, 32
 /// directions; below 2^-29 on a 512 x 512 map of 8 directions), and
 /// rounding up keeps every H that is a straight-line distance admissible.
@@ -576,7 +576,7 @@ impl Rules {
 
     /// Whether [`Rules::static_cost`] is the same function under both
     /// rules, between the same start and goal: all that H around the
-    /// static obstacles ([`crate::reverse`]) depends on. The compiled
+    /// static obstacles ([`crate::heuristic::around_obstacles`]) depends on. The compiled
     /// moves, move table and obstacles must be shared (as
     /// [`Rules::for_scenario_after`] shares them), not only equal.
     pub fn same_static_costs(&self, other: &Rules) -> bool {
@@ -670,7 +670,7 @@ impl Rules {
     /// more than any route's cost. Both are consistent: a move costs at
     /// least the drop in H it makes. For cells given by column and row (no
     /// division, no lookups). Other rules go round the static obstacles
-    /// ([`crate::reverse`]; [`crate::search::Search::h`] gives the H a
+    /// ([`crate::heuristic::around_obstacles`]; [`crate::search::Search::h`] gives the H a
     /// search uses).
     pub fn goal_distance(&self) -> GoalDistance {
         let (gc, gr) = self.grid.col_row(self.goal);
@@ -838,7 +838,7 @@ impl Rules {
     /// much: it adds the turn's cost to the length first, and a rounded
     /// sum never falls as a term grows. So the least sum of these costs
     /// along a path to the goal is a lower bound of any route's cost from
-    /// there ([`crate::reverse`]).
+    /// there ([`crate::heuristic::around_obstacles`]).
     #[inline]
     pub fn static_cost(&self, masks: u64, dir: usize, b: Vec2) -> Option<f64> {
         self.static_cost_at(masks, dir, self.static_deviation(b)?)
@@ -1199,8 +1199,8 @@ mod tests {
                 rows: 2,
                 cell_nmi,
             };
-            s.aircraft.start = crate::geometry::v2(0.5 * cell_nmi, 0.5 * cell_nmi);
-            s.aircraft.goal = crate::geometry::v2(1.5 * cell_nmi, 1.5 * cell_nmi);
+            s.aircraft.start = crate::model::geometry::v2(0.5 * cell_nmi, 0.5 * cell_nmi);
+            s.aircraft.goal = crate::model::geometry::v2(1.5 * cell_nmi, 1.5 * cell_nmi);
             (s.restricted, s.weather, s.traffic, s.updates) = Default::default();
             s.limits.dmax_nmi = None;
             let rules = Rules::for_scenario(&s);

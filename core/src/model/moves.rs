@@ -2,7 +2,7 @@
 //! a cell centre, their lengths, headings and turn angles, and the exact set
 //! of cells each move's segment touches (its footprint).
 
-use crate::geometry::{angle_between_deg, heading_deg, v2};
+use crate::model::geometry::{angle_between_deg, heading_deg, v2};
 use serde::{Deserialize, Serialize};
 
 /// How many move directions the search may use: all `(dx, dy)` with

@@ -1,7 +1,9 @@
 //! The airspace: the grid, the static areas (prohibited, restricted, danger),
 //! adverse weather that moves with its forecast, and other aircraft.
 
-use crate::geometry::{Rect, Shape, TOUCH_EPS, Vec2, certainly_beyond, closest_approach, v2};
+use crate::model::geometry::{
+    Rect, Shape, TOUCH_EPS, Vec2, certainly_beyond, closest_approach, v2,
+};
 use serde::{Deserialize, Serialize};
 
 /// The grid over the area. Cell `(col, row)` covers

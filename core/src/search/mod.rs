@@ -28,7 +28,7 @@
 //!   distance with 8 directions, else the straight line, which every move
 //!   costs at least its drop of.
 //! - All other rules: the least cost to the goal around the static
-//!   obstacles, with Dmax and the deviation cost ([`crate::reverse`]),
+//!   obstacles, with Dmax and the deviation cost ([`crate::heuristic::around_obstacles`]),
 //!   which drops only the turns and what moves. On the paper's case 1 the
 //!   search expands 126 states with it instead of 3,643 with the straight
 //!   line. Its reverse search goes on from query to query while the static
@@ -38,11 +38,11 @@
 //! - Dijkstra's algorithm (`dijkstra`): 0.
 //!
 //! # Storage
-//! The open list is a radix heap ([`crate::queue`]): A* with a consistent
+//! The open list is a radix heap ([`crate::search::queue`]): A* with a consistent
 //! heuristic takes out F values that never decrease, which is all a radix
 //! heap needs. A plain search, whose F are whole quanta that lie within
 //! twice the longest move above the least, uses Dial's buckets instead
-//! ([`crate::queue::DialQueue`]), which never move an item twice; and
+//! ([`crate::search::queue::DialQueue`]), which never move an item twice; and
 //! [`Search::run`] runs it as one loop over the same pop and expansion
 //! that [`Search::step`] does one at a time.
 //!
@@ -57,11 +57,14 @@
 //! current query, so a new query clears nothing (the 8-byte records, once
 //! in 255 queries).
 
-use crate::airspace::CellId;
-use crate::geometry::v2;
-use crate::queue::{DialQueue, RadixHeap};
-use crate::reverse::ReverseDistance;
+pub mod jump;
+pub mod queue;
+
+use crate::heuristic::around_obstacles::ReverseDistance;
+use crate::model::airspace::CellId;
+use crate::model::geometry::v2;
 use crate::rules::{GoalDistance, Leg, MAX_MOVES, MoveTable, Nearby, Rule, Rules, StaticObstacles};
+use crate::search::queue::{DialQueue, RadixHeap};
 
 /// An index into the state array, or [`START`].
 pub type StateId = u32;
@@ -325,7 +328,7 @@ struct Labels {
     /// H; `None` for Dijkstra's algorithm (H = 0).
     to_goal: Option<GoalDistance>,
     /// H around the static obstacles, where moves cost more than their
-    /// length or the time matters (`around`): [`crate::reverse`].
+    /// length or the time matters (`around`): [`crate::heuristic::around_obstacles`].
     reverse: ReverseDistance,
     around: bool,
 }
@@ -654,7 +657,7 @@ impl PlainLabels<'_> {
 pub enum JumpPoints {
     /// Never: always the plain search, state by state.
     Off,
-    /// Where they pay ([`crate::jump::JumpBits::pays`]): on grids open
+    /// Where they pay ([`crate::search::jump::JumpBits::pays`]): on grids open
     /// enough that they are faster than the plain search. What every plan
     /// does.
     #[default]
@@ -901,7 +904,7 @@ impl Search {
     /// H of the states in `cell` as this search has it: 0 for Dijkstra's
     /// algorithm, the octile distance (or straight line) in a plain search,
     /// else the least cost around the static obstacles
-    /// ([`crate::reverse`]), known once the search has reached the cell
+    /// ([`crate::heuristic::around_obstacles`]), known once the search has reached the cell
     /// (`None` before; infinite where no way leads to the goal).
     pub fn h(&self, cell: CellId) -> Option<f64> {
         let (c, r) = self.rules.grid.col_row(cell);
@@ -1230,7 +1233,7 @@ impl Search {
     ///
     /// Where it is exact (8 directions, plain rules ([`Rules::is_plain`]),
     /// obstacles all cells) and pays ([`JumpPoints`]) it searches by jump
-    /// points ([`crate::jump`]): the same least cost with far fewer
+    /// points ([`crate::search::jump`]): the same least cost with far fewer
     /// expansions. Should that find no route, the plain search runs too,
     /// so that the counts of rejected moves say why.
     pub fn run(&mut self) -> Option<Route> {
@@ -1269,7 +1272,7 @@ impl Search {
     /// Whether [`Search::run`] searches this query by jump points: where
     /// they are exact ([`Search::can_jump`]) and allowed, and, for
     /// [`JumpPoints::Auto`], where the grid is open enough that they pay
-    /// ([`crate::jump::JumpBits::pays`]).
+    /// ([`crate::search::jump::JumpBits::pays`]).
     pub fn will_jump(&self) -> bool {
         self.can_jump()
             && match self.jump_points {
@@ -1283,7 +1286,7 @@ impl Search {
     pub fn can_jump(&self) -> bool {
         let r = &self.rules;
         self.plain
-            && r.moves.neighborhood == crate::moves::Neighborhood::N8
+            && r.moves.neighborhood == crate::model::moves::Neighborhood::N8
             && r.static_obstacles().cells_only()
     }
 
@@ -1306,7 +1309,7 @@ impl Search {
             ((c - pcc as i64).signum(), (r - pcr as i64).signum())
         });
         let (gc, gr) = grid.col_row(rules.goal);
-        let jg = crate::jump::JumpGrid {
+        let jg = crate::search::jump::JumpGrid {
             grid,
             bits: rules.static_obstacles().jump_bits(),
             goal: (gc as i64, gr as i64),

@@ -13,9 +13,9 @@
 //! downwards; the scenario grid's row 0 is the southernmost, so the map row
 //! `y` is the grid row `height - 1 - y`.
 
-use crate::airspace::{Area, AreaKind, CellId, Grid};
-use crate::geometry::{Shape, v2};
-use crate::moves::Neighborhood;
+use crate::model::airspace::{Area, AreaKind, CellId, Grid};
+use crate::model::geometry::{Shape, v2};
+use crate::model::moves::Neighborhood;
 use crate::rules::Rules;
 use crate::scenario::{Aircraft, CostWeights, Limits, MAX_GRID_SIDE, Scenario, SearchSettings};
 use crate::search::{JumpPoints, Search, SetupError};

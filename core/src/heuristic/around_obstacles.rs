@@ -28,10 +28,10 @@
 //! costs ([`Rules::same_static_costs`]), so a search goes on with it
 //! ([`ReverseDistance::keep`]) rather than start again.
 
-use crate::airspace::CellId;
-use crate::geometry::v2;
-use crate::queue::RadixHeap;
+use crate::model::airspace::CellId;
+use crate::model::geometry::v2;
 use crate::rules::Rules;
+use crate::search::queue::RadixHeap;
 
 /// What H gives up to the rounding of sums: the reverse search adds the
 /// same costs in another order than the forward search does. 1e-10 of a
@@ -191,7 +191,7 @@ impl ReverseDistance {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::moves::Neighborhood;
+    use crate::model::moves::Neighborhood;
     use crate::random::{RandomSpec, random_scenario};
     use crate::scenario::Scenario;
 

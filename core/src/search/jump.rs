@@ -19,7 +19,7 @@
 //! block-based jump point search). Diagonal jumps step cell by cell and
 //! make two straight jumps at each.
 
-use crate::airspace::{CellId, Grid};
+use crate::model::airspace::{CellId, Grid};
 use crate::rules::StaticObstacles;
 
 /// The free cells of a grid as bits, by rows and by columns, each line

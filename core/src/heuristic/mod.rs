@@ -1,0 +1,4 @@
+//! H, the admissible estimate of the cost to go: in closed form, or exact
+//! around the static obstacles ([`around_obstacles`]).
+
+pub mod around_obstacles;
