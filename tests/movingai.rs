@@ -1,8 +1,9 @@
 //! The planner against the Moving AI Lab benchmarks: every query's length
 //! must be the optimal one the scenario file gives.
 
+use skyroute_core::error::Error;
 use skyroute_core::movingai::{
-    self, Query, RunOptions, Runner, ScenRun, load_map, load_scen, run_queries, run_scen,
+    Query, RunOptions, Runner, ScenRun, load_map, load_scen, run_queries, run_scen,
 };
 use skyroute_core::search::JumpPoints;
 use std::path::{Path, PathBuf};
@@ -184,8 +185,12 @@ fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
 }
 
 /// The error's text names the file and the line (and the field if given).
-fn assert_names(e: &movingai::Error, file: &Path, line: usize, field: Option<&str>, says: &str) {
+#[track_caller]
+fn assert_names(e: &Error, file: &Path, line: usize, field: Option<&str>, says: &str) {
     let text = e.to_string();
+    let Error::MovingAi(e) = e else {
+        panic!("expected a Moving AI format error, found {text}");
+    };
     assert_eq!(e.file, file.display().to_string(), "{text}");
     assert_eq!(e.line, line, "{text}");
     assert_eq!(e.field.as_deref(), field, "{text}");

@@ -7,6 +7,7 @@
 //! follow the text when it is edited.
 
 use proptest::prelude::*;
+use skyroute_core::error::Error;
 use skyroute_core::scenario::{CASE1_TOML, LoadError, Scenario};
 
 /// A small valid scenario: a 10 x 10 grid of 2 nmi cells, start at the
@@ -70,7 +71,17 @@ fn at_after(text: &str, after: &str, marker: &str) -> (usize, usize) {
 fn load_err(text: &str) -> LoadError {
     match Scenario::from_toml(FILE, text) {
         Ok(_) => panic!("expected an error, the scenario loaded:\n{text}"),
-        Err(e) => e,
+        Err(e) => scenario_error(e),
+    }
+}
+
+/// The scenario error in an error of the library (which also has variants
+/// for reading files, Moving AI files and the search).
+#[track_caller]
+fn scenario_error(e: Error) -> LoadError {
+    match e {
+        Error::Scenario(l) => l,
+        other => panic!("expected a scenario error, found {other}"),
     }
 }
 
@@ -163,7 +174,7 @@ fn non_utf8_bytes_are_placed() {
     let mut bytes = BASE.as_bytes().to_vec();
     let i = BASE.find("test").unwrap() + 2;
     bytes[i] = 0xFF;
-    let e = Scenario::from_bytes(FILE, &bytes).unwrap_err();
+    let e = scenario_error(Scenario::from_bytes(FILE, &bytes).unwrap_err());
     assert_eq!(e.file, FILE);
     assert_eq!(e.field, None);
     assert_eq!((e.line, e.column), line_col(BASE, i), "{e}");
@@ -864,7 +875,7 @@ fn load_names_the_path() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("bad.toml");
     std::fs::write(&path, with("amax_deg = 45.0", "amax_deg = 200.0")).unwrap();
-    let e = Scenario::load(&path).unwrap_err();
+    let e = scenario_error(Scenario::load(&path).unwrap_err());
     assert_eq!(e.file, path.display().to_string());
     assert_eq!(e.field.as_deref(), Some("limits.amax_deg"));
     assert!(
@@ -874,7 +885,10 @@ fn load_names_the_path() {
 
     let missing = dir.join("missing.toml");
     let e = Scenario::load(&missing).unwrap_err();
-    assert_eq!((e.line, e.column, e.field.as_deref()), (0, 0, None));
+    assert!(
+        matches!(&e, Error::Read { path, .. } if *path == missing),
+        "{e:?}"
+    );
     assert!(
         e.to_string()
             .starts_with(&format!("{}: ", missing.display())),
@@ -1018,6 +1032,9 @@ fn load_anything(bytes: &[u8]) -> Result<(), TestCaseError> {
     match Scenario::from_bytes(FILE, bytes) {
         Ok(_) => {}
         Err(e) => {
+            let Error::Scenario(e) = e else {
+                return Err(TestCaseError::fail(format!("not a scenario error: {e}")));
+            };
             prop_assert_eq!(&e.file, FILE);
             prop_assert!(e.line >= 1, "{}", e);
             prop_assert!(e.line <= lines_of(bytes) + 1, "{}", e);

@@ -720,7 +720,7 @@ fn reload_reads_a_moving_ai_map_again() {
         "type octile\nheight 4\nwidth 6\nmap\n......\n......\n......\n......\n",
     )
     .unwrap();
-    let s = Scenario::open(&file).unwrap();
+    let s = skyroute_core::load::open(&file).unwrap();
     let mut a = App::new(s, Some(file.clone())).unwrap();
     std::fs::write(
         &file,

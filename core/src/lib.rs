@@ -56,7 +56,9 @@
 //! assert!(search.route().is_some());
 //! ```
 
+pub mod error;
 pub mod heuristic;
+pub mod load;
 pub mod model;
 pub mod movingai;
 pub mod plan;

@@ -137,7 +137,7 @@ fn usage_error(msg: String) -> ExitCode {
 
 /// Loads a scenario file (TOML, or a Moving AI map), printing the error.
 fn load(file: &Path) -> Result<Scenario, ExitCode> {
-    Scenario::open(file).map_err(|e| {
+    skyroute_core::load::open(file).map_err(|e| {
         eprintln!("skyroute: {e}");
         ExitCode::from(2)
     })

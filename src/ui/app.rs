@@ -685,7 +685,7 @@ pub fn update(app: &mut App, action: Action) {
             Err(e) => app.message = Some(format!("save failed, nothing written: {e}")),
         },
         Action::Reload => match &app.source {
-            Some(path) => match Scenario::open(path) {
+            Some(path) => match skyroute_core::load::open(path) {
                 Ok(s) => app.load_scenario(s, "reloaded"),
                 Err(e) => {
                     let msg = format!("{e} (kept the current scenario)");
@@ -737,14 +737,17 @@ impl App {
     /// Takes an edited scenario if it is valid (re-read through the file
     /// format, so the same checks apply), else says why and keeps the old.
     fn try_scenario(&mut self, s: Scenario, why: &str) {
-        match Scenario::from_toml("edit", &s.to_toml()) {
+        match s.to_builder().build() {
             Ok(s) => {
                 if let Some(rules) = self.rules_for(&s) {
                     self.scenario = s;
                     self.replan_with(rules, why);
                 }
             }
-            Err(e) => self.message = Some(format!("not applied: {}", e.message)),
+            Err(skyroute_core::error::Error::Scenario(e)) => {
+                self.message = Some(format!("not applied: {}", e.message))
+            }
+            Err(e) => self.message = Some(format!("not applied: {e}")),
         }
     }
 }
