@@ -1,0 +1,41 @@
+//! Plans the paper's case 1 (embedded in the library) and reads the route:
+//! its waypoints with their positions and times, the cost terms, and the
+//! closest approach of the crossing traffic.
+//!
+//! `cargo run --release --example plan_case1`
+
+use skyroute_core::plan::{plan, positions};
+use skyroute_core::rules::Rules;
+use skyroute_core::scenario::{CASE1_TOML, Scenario};
+
+fn main() -> Result<(), skyroute_core::error::Error> {
+    let scenario = Scenario::from_toml("case1.toml", CASE1_TOML)?;
+    let rules = Rules::for_scenario(&scenario);
+    let p = plan(&rules, false)?;
+    let Some(route) = &p.route else {
+        println!("{}: no route", scenario.name);
+        return Ok(());
+    };
+    println!("{}", scenario.name);
+    println!("waypoint      x nmi    y nmi      t s");
+    for (i, (pos, t)) in positions(&rules, &route.cells)
+        .iter()
+        .zip(&route.times)
+        .enumerate()
+    {
+        println!("{i:8} {:10.2} {:8.2} {:8.1}", pos.x, pos.y, t);
+    }
+    let t = p.terms.expect("a route has its terms");
+    println!(
+        "cost {:.3} = distance {:.3} + turn {:.3} + deviation {:.3}",
+        t.total, t.distance_nmi, t.turn_cost, t.deviation_cost
+    );
+    if let Some(s) = &p.min_separation {
+        println!(
+            "closest approach: {:.2} nmi from {} at t = {:.1} s (minimum {} nmi)",
+            s.distance_nmi, s.callsign, s.time_s, scenario.limits.separation_nmi
+        );
+    }
+    println!("{} states expanded", p.stats.expanded);
+    Ok(())
+}
