@@ -11,28 +11,37 @@ use std::time::{Duration, Instant};
 /// The closest another aircraft came.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Separation {
+    /// The smallest distance between the airplane and the aircraft, nmi.
     pub distance_nmi: f64,
+    /// When it occurred, seconds (the scenario's clock: t = 0 at the start
+    /// gate).
     pub time_s: f64,
+    /// The aircraft's callsign.
     pub callsign: String,
 }
 
 /// The outcome of one plan.
 #[derive(Clone, Debug)]
 pub struct Plan {
+    /// The route found, `None` when there is none under the rules.
     pub route: Option<Route>,
     /// The cost terms of the route.
     pub terms: Option<Terms>,
     /// The closest approach of any traffic along the route, if there is
     /// traffic.
     pub min_separation: Option<Separation>,
+    /// The counts of the search: expansions, pushes, moves rejected by rule.
     pub stats: Stats,
     /// Cells the reverse search behind H closed for this plan
     /// ([`Search::reverse_expanded`]).
     pub h_expanded: u64,
+    /// Wall-clock time of the planning (in [`plan_with`], the reset and the
+    /// search).
     pub elapsed: Duration,
 }
 
 impl Plan {
+    /// Whether a route was found.
     pub fn found(&self) -> bool {
         self.route.is_some()
     }
@@ -54,6 +63,7 @@ impl Plan {
     }
 
     /// Flight time of the route, seconds.
+    /// `None` without a route.
     pub fn flight_time_s(&self) -> Option<f64> {
         self.route
             .as_ref()
@@ -62,6 +72,7 @@ impl Plan {
 }
 
 /// Plans the query `rules` with a reusable search (its buffers are kept).
+/// Fails only when the state space is too large for the search.
 pub fn plan_with(search: &mut Search, rules: Rules) -> Result<Plan, SetupError> {
     let t = Instant::now();
     search.reset(rules)?;
@@ -70,6 +81,7 @@ pub fn plan_with(search: &mut Search, rules: Rules) -> Result<Plan, SetupError> 
 }
 
 /// Plans the query `rules`; `dijkstra` sets H = 0.
+/// Fails only when the state space is too large for the search.
 pub fn plan(rules: &Rules, dijkstra: bool) -> Result<Plan, SetupError> {
     let mut search = Search::new(rules.clone(), dijkstra)?;
     plan_with(&mut search, rules.clone())
@@ -81,6 +93,7 @@ pub fn positions(rules: &Rules, cells: &[CellId]) -> Vec<Vec2> {
 }
 
 /// The closest approach of any of the query's traffic to a route.
+/// `None` when no aircraft is in the airspace while the route is flown.
 pub fn min_separation(rules: &Rules, route: &Route) -> Option<Separation> {
     let pts = positions(rules, &route.cells);
     let mut best: Option<Separation> = None;
@@ -115,12 +128,16 @@ pub fn min_separation(rules: &Rules, route: &Route) -> Option<Separation> {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Relaxations {
     /// The least Amax, degrees, with which a route exists (if any does).
+    /// Only angles above the current Amax are tried.
     pub amax_deg: Option<f64>,
     /// The least Dmax with which a route exists: `Some(None)` when only
     /// removing the limit gives one, `None` when not even that does.
+    /// `None` too when the rules have no Dmax.
     pub dmax_nmi: Option<Option<f64>>,
     /// The greatest separation limit, nmi, with which a route exists
     /// (found by bisection to 0.01 nmi).
+    /// Rounded down to 0.01 nmi; `None` when there is no route even at 0,
+    /// or no traffic or separation limit to relax.
     pub separation_nmi: Option<f64>,
 }
 

@@ -20,11 +20,20 @@ use rand_chacha::ChaCha8Rng;
 /// What to generate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RandomSpec {
+    /// The seed: the same spec gives the same scenario on every machine.
     pub seed: u64,
+    /// Grid columns, of 2 nmi cells (0 is taken as 1).
     pub cols: u32,
+    /// Grid rows, of 2 nmi cells (0 is taken as 1).
     pub rows: u32,
+    /// The number of static areas (rectangles, circles and triangles; their
+    /// kinds prohibited, restricted and danger in turn).
     pub restricted: usize,
+    /// The number of weather cells: circles drifting at up to 30 kt on
+    /// each axis.
     pub weather: usize,
+    /// The number of other aircraft: straight lines at 350 to 480 kt, each
+    /// from a point on an edge at t = 0 towards a point inside.
     pub traffic: usize,
 }
 
@@ -46,6 +55,11 @@ pub const MAX_DRAWS: u64 = 1000;
 
 /// A random scenario with a route, or `None` if no draw of the first
 /// [`MAX_DRAWS`] has one (only for very crowded specs).
+///
+/// A draw that fails validation, or whose state space is too large for the
+/// search ([`SetupError`](crate::search::SetupError)), counts as one
+/// without a route: a grid side above
+/// [`MAX_GRID_SIDE`](crate::scenario::MAX_GRID_SIDE) always gives `None`.
 pub fn random_scenario(spec: &RandomSpec) -> Option<Scenario> {
     (0..MAX_DRAWS).find_map(|draw| {
         let s = draw_scenario(spec, draw);

@@ -24,9 +24,14 @@ pub struct Replan {
     pub at_s: f64,
     /// The time of the node the new route starts from.
     pub from_s: f64,
+    /// What caused it, for reports (the initial plan, or which update).
     pub reason: String,
+    /// Whether a route was found; if not, the flight keeps the route it had.
     pub found: bool,
+    /// The cost G + A + D of the route found, from the node at `from_s` to
+    /// the end gate; `None` when none was.
     pub cost: Option<f64>,
+    /// Wall-clock time of the planning.
     pub elapsed: Duration,
 }
 
@@ -35,14 +40,20 @@ pub struct Replan {
 pub struct Flight {
     /// The flown cells and, with them, positions and times.
     pub cells: Vec<CellId>,
+    /// The cells' centres, nmi, with the times they are reached, seconds.
     pub track: Vec<(Vec2, f64)>,
+    /// Every planning event, the initial plan first.
     pub replans: Vec<Replan>,
     /// The closest any aircraft came, measured against the traffic in force
     /// at each moment (the forecast, then each update from its time on).
     pub min_separation: Option<Separation>,
     /// Whether any flown segment touched weather in force at the time.
     pub weather_conflict: bool,
+    /// Whether the initial plan found a route, so that the airplane flies to
+    /// the end gate (true even before [`Simulator::advance`] has reached the
+    /// arrival); false leaves it at the start gate.
     pub arrived: bool,
+    /// The length of the track, nmi.
     pub distance_nmi: f64,
 }
 
@@ -83,6 +94,7 @@ pub struct Simulator {
 
 impl Simulator {
     /// Plans the scenario (with its limits as they are) at t = 0.
+    /// Fails only when the state space is too large for the search.
     pub fn new(s: &Scenario, dijkstra: bool) -> Result<Simulator, SetupError> {
         let rules = Rules::for_scenario(s);
         let mut search = Search::new(rules.clone(), dijkstra)?;
@@ -122,11 +134,14 @@ impl Simulator {
         self.found
     }
 
+    /// The simulated time reached, seconds: never past the arrival, and
+    /// never going back.
     pub fn now(&self) -> f64 {
         self.now
     }
 
     /// When the airplane reaches the end gate.
+    /// Seconds; 0 when there is no route (the airplane stays at the start).
     pub fn arrival_s(&self) -> f64 {
         *self.times.last().expect("a route has a node")
     }
@@ -136,6 +151,7 @@ impl Simulator {
         (&self.cells, &self.times)
     }
 
+    /// The planning events so far, the initial plan first.
     pub fn replans(&self) -> &[Replan] {
         &self.replans
     }
@@ -148,6 +164,8 @@ impl Simulator {
 
     /// The airplane's position and heading (degrees) at time `t` on the
     /// current route.
+    /// The heading is the leg's; before the first move it is the scenario's
+    /// initial heading, which may be `None`.
     pub fn position_at(&self, t: f64) -> (Vec2, Option<f64>) {
         let g = &self.scenario.grid;
         let i = self.times.partition_point(|&x| x <= t);
@@ -172,6 +190,10 @@ impl Simulator {
 
     /// Moves simulated time on to `t` (at most to the arrival), replanning at
     /// each update whose time has come. Returns the replans it made.
+    ///
+    /// `t` in seconds. Nothing is replanned when the initial plan found no
+    /// route, nor for an update that comes at or after the arrival. Fails
+    /// only when the state space is too large for the search.
     pub fn advance(&mut self, t: f64) -> Result<&[Replan], SetupError> {
         let before = self.replans.len();
         while self.found {
@@ -254,6 +276,7 @@ impl Simulator {
 }
 
 /// Flies the scenario: plans at t = 0, then replans at each update.
+/// Fails only when the state space is too large for the search.
 pub fn fly(s: &Scenario, dijkstra: bool) -> Result<Flight, SetupError> {
     let mut sim = Simulator::new(s, dijkstra)?;
     sim.advance(f64::INFINITY)?;

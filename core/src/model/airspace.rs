@@ -10,8 +10,13 @@ use serde::{Deserialize, Serialize};
 /// `[col*s, (col+1)*s] x [row*s, (row+1)*s]` nmi; row 0 is southernmost.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Grid {
+    /// Cells west to east (1 to
+    /// [`MAX_GRID_SIDE`](crate::scenario::MAX_GRID_SIDE) in a scenario).
     pub cols: u32,
+    /// Cells south to north (1 to
+    /// [`MAX_GRID_SIDE`](crate::scenario::MAX_GRID_SIDE) in a scenario).
     pub rows: u32,
+    /// The side of a cell, nmi (greater than 0 in a scenario).
     pub cell_nmi: f64,
 }
 
@@ -19,15 +24,18 @@ pub struct Grid {
 pub type CellId = u32;
 
 impl Grid {
+    /// The number of cells, `cols * rows`.
     pub fn cell_count(&self) -> usize {
         self.cols as usize * self.rows as usize
     }
 
+    /// The id of cell `(col, row)`; neither is checked against the grid.
     #[inline]
     pub fn id(&self, col: u32, row: u32) -> CellId {
         row * self.cols + col
     }
 
+    /// The `(col, row)` of a cell id.
     #[inline]
     pub fn col_row(&self, id: CellId) -> (u32, u32) {
         (id % self.cols, id / self.cols)
@@ -80,12 +88,17 @@ impl Grid {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum AreaKind {
+    /// A prohibited area (`prohibited` in a file).
     Prohibited,
+    /// A restricted area (`restricted`, the default in a file).
     Restricted,
+    /// A danger area (`danger`).
     Danger,
 }
 
 impl AreaKind {
+    /// The kind as a scenario file writes it: `prohibited`, `restricted` or
+    /// `danger`.
     pub fn as_str(self) -> &'static str {
         match self {
             AreaKind::Prohibited => "prohibited",
@@ -98,8 +111,11 @@ impl AreaKind {
 /// A static area that no point of a route may touch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Area {
+    /// The name shown in reports (`area N` when a file gives none).
     pub name: String,
+    /// What the chart calls it; every kind is equally closed to a route.
     pub kind: AreaKind,
+    /// Where it is, nmi.
     pub shape: Shape,
 }
 
@@ -107,21 +123,29 @@ pub struct Area {
 /// was at `epoch_s`, grown by a margin.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Weather {
+    /// The name shown in reports (`weather N` when a file gives none).
     pub name: String,
+    /// The shape at `epoch_s`, nmi.
     pub shape: Shape,
     /// Forecast motion, knots (east, north).
     pub velocity_kt: Vec2,
+    /// How far around the shape a route must also keep clear, nmi (0 or
+    /// more).
     pub margin_nmi: f64,
     /// The time at which `shape` is where it is given, seconds.
     pub epoch_s: f64,
 }
 
 impl Weather {
+    /// Whether the velocity is not zero. Still weather is compiled into the
+    /// static obstacles; moving weather is tested in time.
     pub fn is_moving(&self) -> bool {
         self.velocity_kt != Vec2::zeros()
     }
 
     /// Where the shape's reference point has moved by time `t`, nmi.
+    /// `t` is in seconds; the offset, (east, north), is from where the shape
+    /// is at `epoch_s`.
     pub fn offset_at(&self, t: f64) -> Vec2 {
         self.velocity_kt * ((t - self.epoch_s) / 3600.0)
     }
@@ -131,6 +155,8 @@ impl Weather {
     /// less means the segment touches it. In the shape's own frame the flown
     /// segment is again a straight segment, from `a - offset(ta)` to
     /// `b - offset(tb)`, so one static distance test is exact.
+    ///
+    /// Points in nmi, times in seconds; the clearance is in nmi.
     pub fn clearance(&self, a: Vec2, ta: f64, b: Vec2, tb: f64) -> f64 {
         let (a, b) = (self.in_own_frame(a, ta), self.in_own_frame(b, tb));
         self.shape.segment_distance(a, b) - self.margin_nmi
@@ -217,8 +243,11 @@ pub struct WeatherBound {
 pub enum Motion {
     /// Constant velocity (knots) from `position` at `epoch_s`, for all time.
     Linear {
+        /// Where the aircraft is at `epoch_s`, nmi.
         position: Vec2,
+        /// Its velocity, knots (east, north).
         velocity_kt: Vec2,
+        /// The time of `position`, seconds.
         epoch_s: f64,
     },
     /// A track of `(position, time_s)` points with increasing times, flown
@@ -252,12 +281,16 @@ pub struct TrafficBound {
 /// Another aircraft, a point.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Traffic {
+    /// The name shown in reports (`TFC1`, `TFC2`, ... when a file gives
+    /// none).
     pub callsign: String,
+    /// How it moves.
     pub motion: Motion,
 }
 
 impl Traffic {
     /// Position at time `t`, if the aircraft is there then.
+    /// `t` in seconds, the position in nmi; always `Some` for linear motion.
     pub fn position_at(&self, t: f64) -> Option<Vec2> {
         match &self.motion {
             Motion::Linear {
@@ -289,6 +322,9 @@ impl Traffic {
     /// `a` at time `ta` to `b` at time `tb` (`tb >= ta`): `(distance, time)`,
     /// or `None` if this aircraft is not in the airspace at any time of it.
     /// Exact: both move linearly on each piece of the track.
+    ///
+    /// Points in nmi, times in seconds; the distance is in nmi and the time
+    /// (absolute, not from `ta`) lies in `[ta, tb]`.
     pub fn closest_approach(&self, a: Vec2, ta: f64, b: Vec2, tb: f64) -> Option<(f64, f64)> {
         let dur = tb - ta;
         let plane_v = if dur > 0.0 {

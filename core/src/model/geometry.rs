@@ -122,11 +122,14 @@ pub fn certainly_beyond(r0: Vec2, reach: f64, scale: f64) -> bool {
 /// An axis-aligned rectangle, closed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Rect {
+    /// The south-west corner, nmi.
     pub min: Vec2,
+    /// The north-east corner, nmi.
     pub max: Vec2,
 }
 
 impl Rect {
+    /// Whether `p` lies inside the rectangle or on its boundary.
     pub fn contains(&self, p: Vec2) -> bool {
         p.x >= self.min.x && p.x <= self.max.x && p.y >= self.min.y && p.y <= self.max.y
     }
@@ -139,6 +142,7 @@ impl Rect {
         }
     }
 
+    /// Whether the two closed rectangles share a point (touching counts).
     pub fn intersects(&self, o: &Rect) -> bool {
         self.min.x <= o.max.x
             && o.min.x <= self.max.x
@@ -199,6 +203,8 @@ impl Rect {
         d
     }
 
+    /// Distance from the point `p` to the rectangle, nmi (0 inside or on
+    /// the boundary).
     pub fn point_distance(&self, p: Vec2) -> f64 {
         let dx = (self.min.x - p.x).max(0.0).max(p.x - self.max.x);
         let dy = (self.min.y - p.y).max(0.0).max(p.y - self.max.y);
@@ -210,9 +216,13 @@ impl Rect {
 /// belongs to them.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
+    /// An axis-aligned rectangle.
     Rect(Rect),
+    /// A disc.
     Circle {
+        /// The centre, nmi.
         center: Vec2,
+        /// The radius, nmi (greater than 0 in a validated scenario).
         radius: f64,
     },
     /// A simple polygon (not self-intersecting), vertices in order.
@@ -220,7 +230,9 @@ pub enum Shape {
     /// A union of grid cells given as `[col, row]`, each the closed square
     /// `[c*s, (c+1)*s] x [r*s, (r+1)*s]` for the cell side `s`.
     Cells {
+        /// The cells, `[col, row]`, row 0 southernmost.
         cells: Vec<[u32; 2]>,
+        /// The cell side `s`, nmi (the grid's).
         cell_nmi: f64,
     },
 }

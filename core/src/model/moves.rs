@@ -10,12 +10,16 @@ use serde::{Deserialize, Serialize};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(try_from = "u32", into = "u32")]
 pub enum Neighborhood {
+    /// 8 directions, `max(|dx|, |dy|) = 1`: the four axes and the diagonals.
     N8,
+    /// 16 directions, `max(|dx|, |dy|) <= 2`: adds the knight's moves.
     N16,
+    /// 32 directions, `max(|dx|, |dy|) <= 3`.
     N32,
 }
 
 impl Neighborhood {
+    /// The number of directions: 8, 16 or 32 (as a file writes it).
     pub fn count(self) -> usize {
         match self {
             Neighborhood::N8 => 8,
@@ -54,7 +58,9 @@ impl From<Neighborhood> for u32 {
 /// One move direction.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Move {
+    /// Columns moved, east positive.
     pub dx: i32,
+    /// Rows moved, north positive.
     pub dy: i32,
     /// Length in cells.
     pub len: f64,
@@ -65,6 +71,7 @@ pub struct Move {
     /// included, as offsets. A segment that only touches a corner of a cell
     /// touches it, so a diagonal move needs both cells beside it free (the
     /// Moving AI "no corner cutting" rule).
+    /// Offsets are `(dcol, drow)`, as `dx` and `dy`.
     pub footprint: Vec<(i32, i32)>,
 }
 
@@ -72,7 +79,10 @@ pub struct Move {
 /// angle between every pair.
 #[derive(Clone, Debug)]
 pub struct Moves {
+    /// The neighbourhood the moves are of.
     pub neighborhood: Neighborhood,
+    /// The moves, by increasing heading from 0 (north); a direction's
+    /// index in it is the one the search and [`Moves::turn`] use.
     pub moves: Vec<Move>,
     /// `turn[a * n + b]`: degrees turned when a move `b` follows a move `a`.
     turn: Vec<f64>,
@@ -83,6 +93,7 @@ fn gcd(a: i32, b: i32) -> i32 {
 }
 
 impl Moves {
+    /// The moves of a neighbourhood, with their footprints and turn table.
     pub fn new(neighborhood: Neighborhood) -> Moves {
         let k = neighborhood.reach();
         let mut moves = Vec::new();
@@ -122,10 +133,12 @@ impl Moves {
         }
     }
 
+    /// The number of moves (8, 16 or 32).
     pub fn len(&self) -> usize {
         self.moves.len()
     }
 
+    /// Whether there are no moves (never, for a set made by [`Moves::new`]).
     pub fn is_empty(&self) -> bool {
         self.moves.is_empty()
     }

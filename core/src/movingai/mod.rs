@@ -14,6 +14,10 @@
 //! Moving AI coordinates have `(0, 0)` at the top-left cell and y growing
 //! downwards; the scenario grid's row 0 is the southernmost, so the map row
 //! `y` is the grid row `height - 1 - y`.
+//!
+//! [`map`]: parse_map
+//! [`scen`]: parse_scen
+//! [`runner`]: Runner
 
 mod map;
 mod runner;

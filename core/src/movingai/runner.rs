@@ -23,6 +23,7 @@ pub fn within_tolerance(optimal: f64, found: f64) -> bool {
 /// The outcome of one query.
 #[derive(Clone, Debug, PartialEq)]
 pub struct QueryResult {
+    /// The query run.
     pub query: Query,
     /// The length of the route found (its distance), `None` for no route.
     pub length: Option<f64>,
@@ -59,7 +60,10 @@ impl QueryResult {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct QueryError {
     /// One of [`QUERY_FIELDS`].
+    ///
+    /// [`QUERY_FIELDS`]: super::QUERY_FIELDS
     pub field: &'static str,
+    /// What was expected, and what was found.
     pub message: String,
 }
 
@@ -73,16 +77,22 @@ pub struct Runner {
 impl Runner {
     /// A runner for the map `scenario` (from [`parse_map`]); `dijkstra`
     /// sets H = 0.
+    ///
+    /// Fails when the map's state space is too large for the search.
+    ///
+    /// [`parse_map`]: super::parse_map
     pub fn new(scenario: &Scenario, dijkstra: bool) -> Result<Runner, SetupError> {
         let rules = Rules::for_scenario(scenario);
         let search = Search::new(rules.clone(), dijkstra)?;
         Ok(Runner { rules, search })
     }
 
+    /// The map's grid (1 nmi cells, row 0 the map's bottom line).
     pub fn grid(&self) -> &Grid {
         &self.rules.grid
     }
 
+    /// Whether the search runs with H = 0.
     pub fn is_dijkstra(&self) -> bool {
         self.search.is_dijkstra()
     }
@@ -107,6 +117,9 @@ impl Runner {
     }
 
     /// Plans one query.
+    ///
+    /// Fails, naming the field, when the query's size is not the map's or
+    /// its start or goal is outside the map or on a blocked cell.
     pub fn run(&mut self, q: &Query) -> Result<QueryResult, QueryError> {
         let grid = self.rules.grid;
         for (field, v, side, what) in [
@@ -169,12 +182,15 @@ impl Runner {
 /// Totals over the queries run.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Summary {
+    /// Queries run.
     pub queries: usize,
     /// Queries whose result disagrees with the file.
     pub mismatches: usize,
     /// Queries with no route found.
     pub no_route: usize,
+    /// States expanded, summed over the queries.
     pub expanded: u64,
+    /// Time of the queries' resets and searches, summed.
     pub elapsed: Duration,
 }
 
@@ -200,16 +216,20 @@ impl fmt::Display for Summary {
 pub struct ScenRun {
     /// The scenario file, as named in reports.
     pub scen: String,
+    /// Whether the queries were run with H = 0.
     pub dijkstra: bool,
     /// Whether the queries were searched by jump points (a query where
     /// they find no route is searched again state by state, for the counts
     /// of rejected moves).
     pub jump_points: bool,
+    /// One result per query run, in file order.
     pub results: Vec<QueryResult>,
+    /// Totals over `results`.
     pub summary: Summary,
 }
 
 impl ScenRun {
+    /// The results that disagree with the file.
     pub fn mismatches(&self) -> impl Iterator<Item = &QueryResult> {
         self.results.iter().filter(|r| !r.ok)
     }
@@ -223,6 +243,8 @@ impl ScenRun {
 }
 
 /// Runs queries with a runner; `scen` names their file in errors.
+/// Fails at the first query that does not fit the map ([`Runner::run`]),
+/// a [`FormatError`] at the query's line.
 pub fn run_queries<'a>(
     runner: &mut Runner,
     scen: &str,
@@ -260,6 +282,7 @@ pub struct RunOptions {
     pub dijkstra: bool,
     /// Run every `every`-th query (the first, the `every + 1`-th, ...); 1 =
     /// all.
+    /// 0 is taken as 1.
     pub every: usize,
     /// When to search by jump points ([`JumpPoints::Auto`], as every plan
     /// does); [`JumpPoints::Off`] runs the plain search, expansion by
@@ -279,6 +302,10 @@ impl Default for RunOptions {
 
 /// Runs a scenario file's queries on a map; `map = None` finds the map
 /// with [`map_path_for`].
+///
+/// Fails when a file cannot be read or is not valid, when a query does not
+/// fit the map, or when the map's state space is too large for the search
+/// (then a [`FormatError`] naming the map, at line 0).
 pub fn run_scen(scen: &Path, map: Option<&Path>, opts: RunOptions) -> Result<ScenRun, Error> {
     let queries = load_scen(scen)?;
     let map_path = match map {

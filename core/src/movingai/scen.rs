@@ -9,20 +9,32 @@ use std::path::{Path, PathBuf};
 pub struct Query {
     /// The line of the query in its file, 1-based.
     pub line: usize,
+    /// The bucket the file puts the query in (queries grouped by optimal
+    /// length).
     pub bucket: u32,
     /// The map as the file names it.
     pub map: String,
+    /// The width of the map the query is for, cells (at least 1).
     pub width: u32,
+    /// The height of the map the query is for, cells (at least 1).
     pub height: u32,
+    /// The start's column, from the left (0 to `width - 1`).
     pub start_x: u32,
+    /// The start's row, from the top (0 to `height - 1`): Moving AI y grows
+    /// downwards.
     pub start_y: u32,
+    /// The goal's column, from the left (0 to `width - 1`).
     pub goal_x: u32,
+    /// The goal's row, from the top (0 to `height - 1`).
     pub goal_y: u32,
+    /// The optimal length, in cells (a straight move 1, a diagonal
+    /// sqrt(2)), 0 or more.
     /// 0 with start != goal means there is no path.
     pub optimal: f64,
 }
 
 impl Query {
+    /// Whether the start and the goal are the same cell.
     pub fn same_cell(&self) -> bool {
         (self.start_x, self.start_y) == (self.goal_x, self.goal_y)
     }

@@ -6,6 +6,7 @@
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("{file}{}{}: {message}", place(*line, *column), field_part(field.as_deref()))]
 pub struct LoadError {
+    /// The file as it was named, or ``scenario `NAME` (built in code)``.
     pub file: String,
     /// 1-based; 0 when the error is not about a place in the text.
     pub line: usize,
@@ -13,6 +14,7 @@ pub struct LoadError {
     pub column: usize,
     /// The field's path, such as `restricted[1].circle.radius_nmi`.
     pub field: Option<String>,
+    /// What was expected, and what was found.
     pub message: String,
 }
 

@@ -3,7 +3,7 @@
 //!
 //! Loading goes in two passes. serde reads the text into the `File*` types,
 //! which mirror the format and reject unknown keys and wrong types; then
-//! [`Scenario::from_file`] checks every value and builds the domain types.
+//! `Scenario::from_file` checks every value and builds the domain types.
 //! A check that fails names the field by its path (`restricted[2].circle`),
 //! and the path is looked up in the parsed document to give the line and
 //! column.
@@ -41,12 +41,20 @@ pub const CASE1_TOML: &str = include_str!("../../../scenarios/case1.toml");
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct Scenario {
+    /// The scenario's name, as shown in reports.
     pub name: String,
+    /// A line or two on what it shows, if given.
     pub description: Option<String>,
+    /// The grid over the area; coordinates are nmi from its south-west
+    /// corner.
     pub grid: Grid,
+    /// The airplane: gates, speed and initial heading.
     pub aircraft: Aircraft,
+    /// The hard limits: Amax, Dmax and the separation.
     pub limits: Limits,
+    /// The weights of the turning (A) and deviation (D) terms of the cost.
     pub cost: CostWeights,
+    /// How the search discretises moves and time.
     pub search: SearchSettings,
     /// Static areas. Cells marked `#` in the map layer are one area named
     /// `map` of kind restricted.
@@ -54,19 +62,24 @@ pub struct Scenario {
     /// Weather as forecast at t = 0. Cells marked `~` in the map layer are
     /// one static weather named `map`.
     pub weather: Vec<Weather>,
+    /// Other aircraft, as forecast at t = 0.
     pub traffic: Vec<Traffic>,
     /// Forecast updates, by time.
     pub updates: Vec<Update>,
 }
 
+/// The airplane to route: where it flies from and to, and how fast.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Aircraft {
     /// The start gate as given, nmi (the route starts at its cell's centre).
     pub start: Vec2,
     /// The end gate as given, nmi.
     pub goal: Vec2,
+    /// Speed, knots, constant along the route (greater than 0).
     pub speed_kt: f64,
+    /// The heading at the start gate, degrees.
     /// 0 = north, clockwise, in `[0, 360)`; limits the first turn.
+    /// `None`: the first move may take any direction, at no turn cost.
     pub initial_heading_deg: Option<f64>,
 }
 
@@ -76,6 +89,8 @@ pub struct Limits {
     /// Largest turn at any waypoint, degrees, `0..=180`.
     pub amax_deg: f64,
     /// Largest distance of any node from the reference route; `None` = no limit.
+    /// Nmi; the reference route is the segment between the centres of the
+    /// start and end gates' cells.
     pub dmax_nmi: Option<f64>,
     /// Smallest distance to any other aircraft at every instant, nmi.
     pub separation_nmi: f64,
@@ -93,10 +108,12 @@ pub struct CostWeights {
 /// How the search discretises the problem.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SearchSettings {
+    /// The move directions: 8, 16 or 32.
     pub neighborhood: Neighborhood,
     /// Width of a time slot, seconds (only where something moves).
     pub time_step_s: f64,
     /// Time slots per (cell, heading), only where something moves.
+    /// 1 to [`MAX_TIME_SLOTS`].
     pub time_slots: u32,
 }
 
@@ -104,6 +121,7 @@ pub struct SearchSettings {
 /// where things are at `at_s`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Update {
+    /// When the update becomes known, seconds (0 or more).
     pub at_s: f64,
     /// Replaces the weather list (map `~` cells included), if given.
     pub weather: Option<Vec<Weather>>,
@@ -120,17 +138,21 @@ impl Scenario {
     }
 
     /// Default width of a time slot: the time to fly half a cell.
+    /// Seconds, for `cell_nmi` in nmi and `speed_kt` in knots.
     pub fn default_time_step_s(cell_nmi: f64, speed_kt: f64) -> f64 {
         0.5 * cell_nmi / speed_kt * 3600.0
     }
 
     /// Reads and validates a scenario file.
+    /// Fails with [`Error::Read`] when it cannot be read, else with
+    /// [`Error::Scenario`] saying where and what was expected.
     pub fn load(path: &Path) -> Result<Scenario, Error> {
         let bytes = crate::load::read(path)?;
         Scenario::from_bytes(&path.display().to_string(), &bytes)
     }
 
     /// Validates scenario text; `file` names it in errors.
+    /// Fails with [`Error::Scenario`] (text that is not UTF-8 included).
     pub fn from_bytes(file: &str, bytes: &[u8]) -> Result<Scenario, Error> {
         match std::str::from_utf8(bytes) {
             Ok(text) => Scenario::from_toml(file, text),
@@ -154,6 +176,7 @@ impl Scenario {
     }
 
     /// Validates scenario text; `file` names it in errors.
+    /// Fails with [`Error::Scenario`] saying where and what was expected.
     pub fn from_toml(file: &str, text: &str) -> Result<Scenario, Error> {
         let raw: FileScenario = toml::from_str(text).map_err(|e| serde_error(file, text, &e))?;
         Ok(Scenario::from_file(raw).map_err(|inv| invalid_error(file, text, inv))?)
