@@ -1,7 +1,5 @@
 //! The library's one error type.
 
-use crate::movingai::FormatError;
-use crate::scenario::LoadError;
 use crate::search::SetupError;
 use std::path::PathBuf;
 
@@ -34,3 +32,56 @@ pub enum Error {
 
 /// A result whose error is [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// A scenario that could not be loaded: where, and what was expected.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{file}{}{}: {message}", place_line_column(*line, *column), field_part(field.as_deref()))]
+pub struct LoadError {
+    /// The file as it was named, or ``scenario `NAME` (built in code)``.
+    pub file: String,
+    /// 1-based; 0 when the error is not about a place in the text.
+    pub line: usize,
+    /// 1-based, in characters.
+    pub column: usize,
+    /// The field's path, such as `restricted[1].circle.radius_nmi`.
+    pub field: Option<String>,
+    /// What was expected, and what was found.
+    pub message: String,
+}
+
+/// `:line:column`, or nothing when the error is not about a place in the text.
+fn place_line_column(line: usize, column: usize) -> String {
+    if line > 0 {
+        format!(":{line}:{column}")
+    } else {
+        String::new()
+    }
+}
+
+/// `: field `path``, or nothing.
+fn field_part(field: Option<&str>) -> String {
+    field.map_or(String::new(), |f| format!(": field `{f}`"))
+}
+
+/// Bad benchmark input: the file, the line and, for a query, the field.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{file}{}{}: {message}", place_line(*line), field_part(field.as_deref()))]
+pub struct FormatError {
+    /// The file, as it was named.
+    pub file: String,
+    /// 1-based; 0 when the error is not about a place in the text.
+    pub line: usize,
+    /// The field of a query line, such as `start_x`.
+    pub field: Option<String>,
+    /// What was expected, and what was found.
+    pub message: String,
+}
+
+/// `:line`, or nothing when the error is not about a place in the text.
+fn place_line(line: usize) -> String {
+    if line > 0 {
+        format!(":{line}")
+    } else {
+        String::new()
+    }
+}

@@ -30,6 +30,8 @@ pub use runner::{
 };
 pub use scen::{QUERY_FIELDS, Query, load_scen, map_path_for, parse_scen};
 
+pub use crate::error::FormatError;
+
 use crate::error::Error;
 use std::path::Path;
 
@@ -42,34 +44,6 @@ pub const SPEED_KT: f64 = 450.0;
 pub const REL_TOLERANCE: f64 = 1e-3;
 /// Absolute tolerance on a length.
 pub const ABS_TOLERANCE: f64 = 0.01;
-
-/// Bad benchmark input: the file, the line and, for a query, the field.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{file}{}{}: {message}", place(*line), field_part(field.as_deref()))]
-pub struct FormatError {
-    /// The file, as it was named.
-    pub file: String,
-    /// 1-based; 0 when the error is not about a place in the text.
-    pub line: usize,
-    /// The field of a query line, such as `start_x`.
-    pub field: Option<String>,
-    /// What was expected, and what was found.
-    pub message: String,
-}
-
-/// `:line`, or nothing when the error is not about a place in the text.
-fn place(line: usize) -> String {
-    if line > 0 {
-        format!(":{line}")
-    } else {
-        String::new()
-    }
-}
-
-/// `: field `name``, or nothing.
-fn field_part(field: Option<&str>) -> String {
-    field.map_or(String::new(), |f| format!(": field `{f}`"))
-}
 
 /// A [`FormatError`] at a line of a file.
 fn err<T, E: From<FormatError>>(

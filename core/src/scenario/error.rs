@@ -1,36 +1,5 @@
-//! The errors of loading a scenario: [`LoadError`], which says where (file,
-//! line, column, field) and what was expected, and the field paths that
-//! validation reports ([`At`], [`Invalid`]).
-
-/// A scenario that could not be loaded: where, and what was expected.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-#[error("{file}{}{}: {message}", place(*line, *column), field_part(field.as_deref()))]
-pub struct LoadError {
-    /// The file as it was named, or ``scenario `NAME` (built in code)``.
-    pub file: String,
-    /// 1-based; 0 when the error is not about a place in the text.
-    pub line: usize,
-    /// 1-based, in characters.
-    pub column: usize,
-    /// The field's path, such as `restricted[1].circle.radius_nmi`.
-    pub field: Option<String>,
-    /// What was expected, and what was found.
-    pub message: String,
-}
-
-/// `:line:column`, or nothing when the error is not about a place in the text.
-pub(super) fn place(line: usize, column: usize) -> String {
-    if line > 0 {
-        format!(":{line}:{column}")
-    } else {
-        String::new()
-    }
-}
-
-/// `: field `path``, or nothing.
-pub(super) fn field_part(field: Option<&str>) -> String {
-    field.map_or(String::new(), |f| format!(": field `{f}`"))
-}
+//! The field paths that validation reports ([`At`], [`Invalid`]), and how
+//! messages write them; the error itself is [`crate::error::LoadError`].
 
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub(super) enum Seg {

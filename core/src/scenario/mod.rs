@@ -15,8 +15,8 @@ mod map_layer;
 mod span;
 mod validate;
 
+pub use crate::error::LoadError;
 pub use builder::ScenarioBuilder;
-pub use error::LoadError;
 
 use crate::error::Error;
 use crate::model::airspace::{Area, Grid, Traffic, Weather};

@@ -2,7 +2,8 @@
 //! value, found from its path in the parsed document (`toml_edit`), and the
 //! field at a byte offset, for the errors of the serde pass.
 
-use super::error::{Invalid, LoadError, Seg, format_path, one_line};
+use super::error::{Invalid, Seg, format_path, one_line};
+use crate::error::LoadError;
 
 /// The error of the serde pass. The toml crate gives the span of the
 /// offending key or value and says what was expected; the field is the path
