@@ -396,7 +396,7 @@ fn crowded() -> Scenario {
 }
 
 fn traffic_all(c: &mut Criterion) {
-    use skyroute::ui::app::{Action, App, update};
+    use skyroute::ui::{Action, app::App, update};
     let case1 = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).unwrap();
     for (name, s) in [("traffic/case1", case1), ("traffic/20-aircraft", crowded())] {
         let rules = Rules::for_scenario(&s);

@@ -5,10 +5,11 @@
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use ratatui::style::Color;
-use skyroute::ui::app::{Action, App, Dir, Mode, save_atomic, update};
+use skyroute::ui::app::{App, Mode};
 use skyroute::ui::keymap::{BINDINGS, Key, bindings_of, lookup, parse_keys};
 use skyroute::ui::render::{Look, buffer_text, render};
 use skyroute::ui::theme::{ColorMode, Layer, RESTRICTED_RGB, ROUTE_RGB, WEATHER_RGB};
+use skyroute::ui::{Action, Dir, Effect, dispatch, save_atomic, update};
 use skyroute_core::scenario::Scenario;
 use std::path::{Path, PathBuf};
 
@@ -157,13 +158,14 @@ fn the_inspector_notes_what_a_replan_rejected_however_it_ran() {
 }
 
 #[test]
-fn replan_compiles_a_scenario_edited_in_place() {
+fn a_scenario_loaded_is_compiled_afresh_where_it_differs() {
     use skyroute_core::model::airspace::{Area, AreaKind};
     use skyroute_core::model::geometry::{Rect, Shape, v2};
     let mut a = app("case1.toml");
     let before = a.plan.plan.route.clone().expect("a route");
     // A wall across the grid between the gates, but for a gap at the top.
-    a.scenario.restricted.push(Area {
+    let mut s = a.scenario.clone();
+    s.restricted.push(Area {
         name: "wall".into(),
         kind: AreaKind::Prohibited,
         shape: Shape::Rect(Rect {
@@ -171,7 +173,7 @@ fn replan_compiles_a_scenario_edited_in_place() {
             max: v2(12.0, 50.0),
         }),
     });
-    a.replan("edited");
+    update(&mut a, Action::Loaded(Ok(Box::new(s))));
     let rules = skyroute_core::rules::Rules::for_scenario(&a.scenario);
     let fresh = skyroute_core::plan::plan(&rules, false).expect("plans");
     assert_eq!(
@@ -412,7 +414,18 @@ fn saving_writes_a_file_that_plan_loads_back() {
     let mut a = app("case1.toml");
     a.save_path = dir.join("saved.toml");
     update(&mut a, Action::Amax(-5.0));
-    update(&mut a, Action::Save);
+    // `update` does no I/O: it asks for the save.
+    let effect = update(&mut a, Action::Save);
+    assert_eq!(
+        effect,
+        Some(Effect::Save(a.save_path.clone(), a.scenario.to_toml()))
+    );
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        0,
+        "nothing written"
+    );
+    let _ = dispatch(&mut a, Action::Save);
     let back = Scenario::load(&a.save_path).unwrap();
     assert_eq!(back, a.scenario);
     assert!(
@@ -440,7 +453,7 @@ fn a_failed_save_leaves_what_was_there() {
     );
     let mut a = app("case1.toml");
     a.save_path = target;
-    update(&mut a, Action::Save);
+    let _ = dispatch(&mut a, Action::Save);
     assert!(a.message.as_ref().unwrap().contains("save failed"));
 }
 
@@ -453,7 +466,7 @@ fn reloading_a_bad_file_keeps_the_scenario_and_says_why() {
     let s = Scenario::load(&file).unwrap();
     let mut a = App::new(s.clone(), Some(file.clone())).unwrap();
     std::fs::write(&file, text.replace("speed_kt = 450.0", "speed_kt = -1.0")).unwrap();
-    update(&mut a, Action::Reload);
+    let _ = dispatch(&mut a, Action::Reload);
     assert_eq!(a.scenario, s);
     let m = a.message.clone().unwrap();
     assert!(
@@ -461,7 +474,7 @@ fn reloading_a_bad_file_keeps_the_scenario_and_says_why() {
         "{m}"
     );
     std::fs::write(&file, text.replace("amax_deg = 45.0", "amax_deg = 60.0")).unwrap();
-    update(&mut a, Action::Reload);
+    let _ = dispatch(&mut a, Action::Reload);
     assert_eq!(a.scenario.limits.amax_deg, 60.0);
 }
 
@@ -583,7 +596,7 @@ fn every_user_action() -> Vec<Action> {
             | Action::Random
             | Action::Save
             | Action::Reload => {}
-            Action::Tick(_) => unreachable!(),
+            Action::Tick(_) | Action::Saved(..) | Action::Loaded(_) => unreachable!(),
         }
     }
     all
@@ -699,7 +712,7 @@ fn a_scenario_too_big_to_search_is_refused_and_the_current_one_kept() {
          [[traffic]]\nposition = [100.0, 100.0]\n",
     )
     .unwrap();
-    a.load_scenario(big, "load");
+    update(&mut a, Action::Loaded(Ok(Box::new(big))));
     assert_eq!(a.scenario, before);
     assert!(
         a.message.as_ref().unwrap().contains("states"),
@@ -727,7 +740,7 @@ fn reload_reads_a_moving_ai_map_again() {
         "type octile\nheight 4\nwidth 6\nmap\n..@...\n..@...\n..@...\n......\n",
     )
     .unwrap();
-    update(&mut a, Action::Reload);
+    let _ = dispatch(&mut a, Action::Reload);
     assert!(a.message.is_none(), "{:?}", a.message);
     assert!(
         a.rules

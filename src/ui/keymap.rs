@@ -3,7 +3,8 @@
 //! footer are generated from this table, and a test checks that no two rows
 //! of one mode share a key.
 
-use super::app::{Action, Mode};
+use super::action::{Action, Dir};
+use super::app::Mode;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 /// A key: a code and whether Ctrl is held (Shift is in the character).
@@ -32,7 +33,7 @@ const fn ctrl(c: char) -> Key {
 }
 
 /// One row of the table.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Binding {
     pub keys: &'static [Key],
     /// How the keys are written in the help and footer.
@@ -68,8 +69,6 @@ const NORMAL: &[Mode] = &[Mode::Normal];
 const INSPECT: &[Mode] = &[Mode::Inspect];
 const HELP: &[Mode] = &[Mode::Help];
 const ALL: &[Mode] = &[Mode::Normal, Mode::Inspect, Mode::Help];
-
-use super::app::Dir;
 
 /// Every key binding: keys, label, modes, action, description, footer hint.
 #[rustfmt::skip]
@@ -127,7 +126,7 @@ pub fn lookup(mode: Mode, key: Key) -> Option<Action> {
     BINDINGS
         .iter()
         .find(|b| b.modes.contains(&mode) && b.keys.contains(&key))
-        .map(|b| b.action)
+        .map(|b| b.action.clone())
 }
 
 /// The key of a crossterm key event.

@@ -1,18 +1,28 @@
-//! The terminal UI, on top of the planning core: the Elm shape, with the
-//! state and its `update` in [`app`], the key table in [`keymap`], a pure
-//! [`render`] of the state into a Buffer, and the look of each layer in
-//! [`theme`]. This module owns the terminal: it sets it up, runs the event
-//! loop, and restores it on every exit path, a panic included.
+//! The terminal UI, on top of the planning core, in the Elm shape: the
+//! state in [`app`], the messages in [`action`], `update` in [`update`]
+//! (which returns effects instead of doing I/O), the effects performed in
+//! [`effect`], the key table in [`keymap`], a pure [`render`] of the state
+//! into a Buffer, and the look of each layer in [`theme`]. This module owns
+//! the terminal: it sets it up, runs the event loop, and restores it on
+//! every exit path, a panic included.
 
+mod action;
 pub mod app;
+mod effect;
 pub mod keymap;
 pub mod render;
 pub mod theme;
+mod update;
 
-use app::{Action, App, update};
+pub use action::{Action, Dir, Effect};
+pub use effect::save_atomic;
+pub use update::update;
+
+use app::App;
 use ratatui::crossterm::event::{self, Event, KeyEventKind};
 use render::{Look, render};
 use std::io;
+use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
 /// A frame while animating: about 30 per second.
@@ -36,10 +46,11 @@ pub fn run(app: App, look: Look) -> io::Result<()> {
 
 fn event_loop(terminal: &mut ratatui::DefaultTerminal, mut app: App, look: Look) -> io::Result<()> {
     let mut last = Instant::now();
+    let mut quit = false;
     loop {
         let frame = terminal.draw(|f| render(&app, look, f.area(), f.buffer_mut()))?;
         app.viewport = (frame.area.width, frame.area.height);
-        if app.quit {
+        if quit {
             return Ok(());
         }
         // Idle, block on input (no CPU); animating, wake for the next frame.
@@ -56,14 +67,25 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, mut app: App, look: Look)
             && k.kind == KeyEventKind::Press
             && let Some(a) = keymap::lookup(app.mode, keymap::key_of(&k))
         {
-            update(&mut app, a);
+            quit |= dispatch(&mut app, a).is_break();
         }
         let now = Instant::now();
         if app.is_animating() {
-            update(&mut app, Action::Tick(now - last));
+            quit |= dispatch(&mut app, Action::Tick(now - last)).is_break();
         }
         last = now;
     }
+}
+
+/// Applies an action as the event loop does: `update`, then each effect it
+/// asks for performed and its outcome fed back to `update`, until none is
+/// left. Breaks when the user quits.
+pub fn dispatch(app: &mut App, action: Action) -> ControlFlow<()> {
+    let mut action = action;
+    while let Some(effect) = update(app, action) {
+        action = effect::perform(effect)?;
+    }
+    ControlFlow::Continue(())
 }
 
 /// Replays keys into a new app and renders one frame as text, as `skyroute
@@ -76,14 +98,14 @@ pub fn render_frame(mut app: App, keys: &[keymap::Key], look: Look, w: u16, h: u
     render::render_to_string(&app, look, w, h)
 }
 
-/// Sends keys to an app as a person would type them. A key with no binding
-/// in the current mode does nothing.
+/// Sends keys to an app as a person would type them, performing their
+/// effects as the event loop does. A key with no binding in the current
+/// mode does nothing; the keys after one that quits are not sent.
 pub fn replay(app: &mut App, keys: &[keymap::Key]) {
     for &k in keys {
-        if let Some(a) = keymap::lookup(app.mode, k) {
-            update(app, a);
-        }
-        if app.quit {
+        if let Some(a) = keymap::lookup(app.mode, k)
+            && dispatch(app, a).is_break()
+        {
             break;
         }
     }
