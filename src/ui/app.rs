@@ -259,14 +259,6 @@ impl App {
         }
     }
 
-    /// The layout of the last drawn frame (see [`App::viewport`]).
-    pub fn layout(&self) -> crate::ui::render::MapLayout {
-        let (w, h) = self.viewport;
-        crate::ui::render::map_layout(self, ratatui::layout::Rect::new(0, 0, w, h))
-    }
-
-    /// How many grid columns and rows the map shows at `sy` grid rows per
-    /// terminal row.
     /// The grid cell under the cursor.
     pub fn cursor_cell(&self) -> CellId {
         self.scenario.grid.id(self.cursor.0, self.cursor.1)

@@ -10,6 +10,7 @@ mod action;
 pub mod app;
 mod effect;
 pub mod keymap;
+pub mod layout;
 pub mod render;
 pub mod theme;
 mod update;

@@ -4,7 +4,7 @@
 
 use crate::ui::action::Dir;
 use crate::ui::app::{App, Mode, View};
-use crate::ui::render::MapLayout;
+use crate::ui::layout::MapLayout;
 
 pub(super) fn toggle_help(app: &mut App) {
     app.help_scroll = 0;
