@@ -442,8 +442,8 @@ fn render_all(c: &mut Criterion) {
     use ratatui::{Terminal, backend::TestBackend};
     use skyroute::ui::{
         app::App,
-        render::{Look, render},
-        theme::ColorMode,
+        render::render,
+        theme::{ColorMode, Look},
     };
     let s = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).unwrap();
     let app = App::new(s, None).unwrap();

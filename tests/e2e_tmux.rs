@@ -159,7 +159,7 @@ fn panicking_ui() {
             .expect("case 1");
     let mut app = skyroute::ui::app::App::new(s, None).expect("an app");
     app.notes.clear();
-    let look = skyroute::ui::render::Look {
+    let look = skyroute::ui::theme::Look {
         ascii: false,
         color: skyroute::ui::theme::ColorMode::None,
     };

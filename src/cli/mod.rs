@@ -219,7 +219,7 @@ fn tui_scenario(args: &TuiArgs) -> Result<(Scenario, Option<PathBuf>), ExitCode>
 }
 
 fn run_tui(args: TuiArgs) -> ExitCode {
-    use crate::ui::{app::App, render::Look, theme::ColorMode};
+    use crate::ui::{app::App, theme::ColorMode, theme::Look};
     let (scenario, source) = match tui_scenario(&args) {
         Ok(x) => x,
         Err(code) => return code,
@@ -262,7 +262,7 @@ pub fn run(cli: Cli) -> ExitCode {
             keys,
             ascii,
         } => {
-            use crate::ui::{app::App, keymap::parse_keys, render::Look, theme::ColorMode};
+            use crate::ui::{app::App, keymap::parse_keys, theme::ColorMode, theme::Look};
             let (w, h) = match parse_size(&size) {
                 Ok(x) => x,
                 Err(e) => return usage_error(e),

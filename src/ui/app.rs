@@ -2,10 +2,10 @@
 //! stepping the search, noting what it rejected). `update` changes it in
 //! reply to actions; nothing here draws, reads the terminal or does I/O.
 
-use skyroute_core::model::airspace::CellId;
+use skyroute_core::model::airspace::{CellId, Weather};
 use skyroute_core::model::geometry::Vec2;
 use skyroute_core::plan::{Plan, Relaxations, relaxations};
-use skyroute_core::rules::{Rule, Rules};
+use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
 use skyroute_core::search::{JumpPoints, Outcome, Search, Step};
 use skyroute_core::simulation::Simulator;
@@ -269,6 +269,22 @@ impl App {
         self.playback.as_ref().map_or(0.0, |p| p.sim.now())
     }
 
+    /// The weather the map shows: the flight's forecast in force, or the
+    /// scenario's at t = 0.
+    pub fn weather_in_force(&self) -> &[Weather] {
+        match self.playback.as_ref() {
+            Some(p) => p.sim.forecast().0,
+            None => &self.scenario.weather,
+        }
+    }
+
+    /// The position of the airplane, if the flight is playing or paused.
+    pub fn airplane(&self) -> Option<(Vec2, Option<f64>)> {
+        self.playback
+            .as_ref()
+            .map(|p| p.sim.position_at(p.sim.now()))
+    }
+
     /// Whether animation or playback needs frames without input.
     pub fn is_animating(&self) -> bool {
         self.animating || self.playback.as_ref().is_some_and(|p| p.playing)
@@ -302,43 +318,4 @@ fn empty_plan() -> PlanView {
         },
         relax: None,
     }
-}
-
-/// The rules that rejected moves into a cell, most frequent first.
-pub fn rejections(note: &CellNote) -> Vec<(Rule, u32)> {
-    let mut v: Vec<(Rule, u32)> = Rule::ALL
-        .iter()
-        .map(|&r| (r, note.rejected[r as usize]))
-        .filter(|x| x.1 > 0)
-        .collect();
-    v.sort_by_key(|x| std::cmp::Reverse(x.1));
-    v
-}
-
-/// The best label the search holds for a cell (over headings and slots):
-/// its cost, and whether that state was expanded.
-pub fn best_label(
-    search: &Search,
-    cell: CellId,
-) -> Option<(skyroute_core::search::StateId, f64, bool)> {
-    if cell == search.rules().start
-        && let Some((g, closed)) = search.label(skyroute_core::search::START)
-    {
-        return Some((skyroute_core::search::START, g, closed));
-    }
-    let per_cell = search.states_per_cell();
-    let base = cell as usize * per_cell;
-    (base..base + per_cell)
-        .filter_map(|s| {
-            let id = s as skyroute_core::search::StateId;
-            search.label(id).map(|(g, closed)| (id, g, closed))
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-}
-
-/// The position of the airplane, if the flight is playing or paused.
-pub fn airplane(app: &App) -> Option<(Vec2, Option<f64>)> {
-    app.playback
-        .as_ref()
-        .map(|p| p.sim.position_at(p.sim.now()))
 }

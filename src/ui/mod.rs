@@ -14,6 +14,7 @@ pub mod layout;
 pub mod render;
 pub mod theme;
 mod update;
+mod widgets;
 
 pub use action::{Action, Dir, Effect};
 pub use effect::save_atomic;
@@ -21,10 +22,11 @@ pub use update::update;
 
 use app::App;
 use ratatui::crossterm::event::{self, Event, KeyEventKind};
-use render::{Look, render};
+use render::render;
 use std::io;
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
+use theme::Look;
 
 /// A frame while animating: about 30 per second.
 const FRAME: Duration = Duration::from_millis(33);

@@ -5,6 +5,13 @@
 
 use ratatui::style::{Color, Modifier, Style};
 
+/// Drawing options that come from the terminal, not the state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Look {
+    pub ascii: bool,
+    pub color: ColorMode,
+}
+
 /// The colours a terminal can show.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ColorMode {

@@ -1,0 +1,155 @@
+//! The panel region: the scenario's name and limits, the route, the
+//! search and the state it is expanding, the inspector's cell, the flight,
+//! the event log, the status message and the legend.
+
+use super::inspector::inspector_lines;
+use super::legend::legend_lines;
+use super::plan::plan_lines;
+use super::{frame_block, head, mmss, text};
+use crate::ui::app::{App, Mode};
+use crate::ui::layout::Scale;
+use crate::ui::theme::{Look, dim, strong, warn};
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Widget, Wrap};
+
+/// The panel of an app; the scale is for the legend's scale bar.
+pub(in crate::ui) struct Panel<'a> {
+    pub app: &'a App,
+    pub look: Look,
+    pub scale: Scale,
+}
+
+impl Widget for Panel<'_> {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let Panel { app, look, scale } = self;
+        let mut lines: Vec<Line> = Vec::new();
+        let l = &app.scenario.limits;
+        lines.push(Line::from(Span::styled(
+            app.scenario.name.clone(),
+            strong(),
+        )));
+        lines.push(Line::from(vec![
+            head("Limits"),
+            Span::raw(text(
+                look,
+                &format!(
+                    "Amax {}°  Dmax {}  Sep {}",
+                    l.amax_deg,
+                    l.dmax_nmi.map_or("off".to_string(), |d| format!("{d}")),
+                    l.separation_nmi
+                ),
+            )),
+            Span::styled(" nmi", dim(look.color)),
+        ]));
+        plan_lines(app, look, &app.plan, app.ghost.as_ref(), &mut lines);
+        // The search.
+        let st = app.search.stats();
+        let state = if app.search.is_done() {
+            if app.search.route().is_some() {
+                "done: found"
+            } else {
+                "done: no route"
+            }
+        } else if app.animating {
+            "running"
+        } else if app.steps == 0 {
+            "ready"
+        } else {
+            "paused"
+        };
+        lines.push(Line::from(vec![
+            head("Search"),
+            Span::raw(format!(
+                "{} {}  expanded {}  open {}",
+                if app.search.is_dijkstra() {
+                    "Dijkstra"
+                } else {
+                    "A*"
+                },
+                state,
+                st.expanded,
+                app.search.open_len()
+            )),
+        ]));
+        if app.steps > 0 && !app.search.is_done() {
+            let e = app.search.last_expansion();
+            let t = if e.state == skyroute_core::search::START {
+                skyroute_core::rules::Terms::default()
+            } else {
+                app.rules.terms(&app.search.route_to(e.state).cells)
+            };
+            let (c, r) = app.scenario.grid.col_row(e.cell);
+            lines.push(Line::from(vec![
+                head("Node"),
+                Span::raw(format!(
+                    "({c},{r}) F {:.2} = G {:.2} + H {:.2} + A {:.2} + D {:.2}",
+                    e.g + e.h,
+                    t.distance_nmi,
+                    e.h,
+                    t.turn_cost,
+                    t.deviation_cost
+                )),
+            ]));
+        }
+        if app.mode == Mode::Inspect {
+            inspector_lines(app, &mut lines);
+        }
+        // The flight.
+        if let Some(p) = app.playback.as_ref() {
+            let now = p.sim.now();
+            let (pos, _) = p.sim.position_at(now);
+            let (_, traffic) = p.sim.forecast();
+            let cur = traffic
+                .iter()
+                .filter_map(|x| x.position_at(now).map(|q| (q - pos).norm()))
+                .fold(f64::INFINITY, f64::min);
+            let f = p.sim.flight();
+            lines.push(Line::from(vec![
+                head("Flight"),
+                Span::raw(format!(
+                    "t {} / {}  x{}  {}",
+                    mmss(now),
+                    mmss(p.sim.arrival_s()),
+                    p.speed,
+                    if p.playing { "playing" } else { "paused" }
+                )),
+            ]));
+            lines.push(Line::from(vec![
+                head(""),
+                Span::raw(format!(
+                    "sep now {}  min {}",
+                    if cur.is_finite() {
+                        format!("{cur:.1} nmi")
+                    } else {
+                        "-".into()
+                    },
+                    f.min_separation.as_ref().map_or("-".into(), |m| format!(
+                        "{:.2} nmi ({})",
+                        m.distance_nmi, m.callsign
+                    ))
+                )),
+            ]));
+        }
+        // Events.
+        if !app.events.is_empty() {
+            lines.push(Line::from(head("Events")));
+            let room = (area.height as usize)
+                .saturating_sub(lines.len() + 5)
+                .clamp(1, 6);
+            for e in app.events.iter().rev().take(room).rev() {
+                lines.push(Line::from(Span::styled(format!("  {e}"), dim(look.color))));
+            }
+        }
+        if let Some(m) = &app.message {
+            lines.push(Line::from(Span::styled(m.clone(), warn(look.color))));
+        }
+        legend_lines(app, look, scale, &mut lines);
+        let block = frame_block(look, " skyroute ");
+        Paragraph::new(lines)
+            .block(block)
+            .wrap(Wrap { trim: false })
+            .render(area, buf);
+    }
+}
