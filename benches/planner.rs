@@ -424,7 +424,7 @@ fn traffic_all(c: &mut Criterion) {
         let mut press = || {
             update(&mut app, Action::Amax(if up { 5.0 } else { -5.0 }));
             up = !up;
-            app.search.stats().expanded
+            app.search().stats().expanded
         };
         let exp = press() + press();
         let t = median(21, || {

@@ -158,7 +158,7 @@ fn panicking_ui() {
         skyroute_core::scenario::Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML)
             .expect("case 1");
     let mut app = skyroute::ui::app::App::new(s, None).expect("an app");
-    app.notes.clear();
+    app.forget_notes();
     let look = skyroute::ui::theme::Look {
         ascii: false,
         color: skyroute::ui::theme::ColorMode::None,

@@ -22,8 +22,25 @@ fn path(name: &str) -> PathBuf {
 fn app(name: &str) -> App {
     let s = Scenario::load(&path(name)).unwrap_or_else(|e| panic!("{e}"));
     let mut a = App::new(s, Some(path(name))).unwrap();
-    a.show_timings = false;
+    a.set_show_timings(false);
     a
+}
+
+/// Moves the inspector's cursor to a cell, as the arrow keys do.
+fn cursor_to(a: &mut App, (c, r): (u32, u32)) {
+    while a.cursor() != (c, r) {
+        let (x, y) = a.cursor();
+        let dir = if x < c {
+            Dir::East
+        } else if x > c {
+            Dir::West
+        } else if y < r {
+            Dir::North
+        } else {
+            Dir::South
+        };
+        update(a, Action::Move(dir));
+    }
 }
 
 fn keys(a: &mut App, k: &str) {
@@ -66,8 +83,8 @@ fn snapshot_mid_search() {
     // About half of the search (126 expansions with H around the static
     // obstacles).
     keys(&mut a, &"n".repeat(60));
-    assert_eq!(a.steps, 60);
-    assert!(!a.search.is_done());
+    assert_eq!(a.steps(), 60);
+    assert!(!a.search().is_done());
     snap!("mid_search", a);
 }
 
@@ -75,7 +92,7 @@ fn snapshot_mid_search() {
 fn snapshot_after_amax_change() {
     let mut a = app("case1.toml");
     keys(&mut a, "a");
-    assert_eq!(a.scenario.limits.amax_deg, 40.0);
+    assert_eq!(a.scenario().limits.amax_deg, 40.0);
     snap!("amax_replan", a);
 }
 
@@ -100,9 +117,9 @@ fn snapshot_help() {
 fn snapshot_mid_playback_after_update_replan() {
     let mut a = app("update.toml");
     keys(&mut a, "...............");
-    let p = a.playback.as_ref().unwrap();
-    assert_eq!(p.sim.now(), 150.0);
-    assert_eq!(p.sim.replans().len(), 2, "replanned at the update");
+    let p = a.playback().unwrap();
+    assert_eq!(p.sim().now(), 150.0);
+    assert_eq!(p.sim().replans().len(), 2, "replanned at the update");
     snap!("playback_replan", a);
 }
 
@@ -141,20 +158,20 @@ fn the_inspector_notes_what_a_replan_rejected_however_it_ran() {
         update(x, Action::Amax(-10.0));
         update(x, Action::Separation(1.0));
     }
-    assert!(!a.notes_current && b.notes_current);
+    assert!(!a.notes_current() && b.notes_current());
     update(&mut a, Action::ToggleInspect);
-    assert!(a.notes_current);
-    assert_eq!(a.steps, b.steps);
-    assert_eq!(a.steps, a.search.stats().expanded);
-    assert_eq!(a.notes, b.notes);
-    let rejected: u32 = a.notes.iter().flat_map(|n| n.rejected).sum();
+    assert!(a.notes_current());
+    assert_eq!(a.steps(), b.steps());
+    assert_eq!(a.steps(), a.search().stats().expanded);
+    assert_eq!(a.notes(), b.notes());
+    let rejected: u32 = a.notes().iter().flat_map(|n| n.rejected).sum();
     assert!(rejected > 1000, "{rejected}");
     assert_eq!(frame(&a, 120, 40), frame(&b, 120, 40));
     // Stepping notes as it goes, wherever the replan ran.
     update(&mut a, Action::ToggleInspect);
     update(&mut a, Action::Amax(5.0));
     update(&mut a, Action::Step);
-    assert!(a.notes_current && a.steps == 1);
+    assert!(a.notes_current() && a.steps() == 1);
 }
 
 #[test]
@@ -162,9 +179,9 @@ fn a_scenario_loaded_is_compiled_afresh_where_it_differs() {
     use skyroute_core::model::airspace::{Area, AreaKind};
     use skyroute_core::model::geometry::{Rect, Shape, v2};
     let mut a = app("case1.toml");
-    let before = a.plan.plan.route.clone().expect("a route");
+    let before = a.plan().plan.route.clone().expect("a route");
     // A wall across the grid between the gates, but for a gap at the top.
-    let mut s = a.scenario.clone();
+    let mut s = a.scenario().clone();
     s.restricted.push(Area {
         name: "wall".into(),
         kind: AreaKind::Prohibited,
@@ -174,13 +191,13 @@ fn a_scenario_loaded_is_compiled_afresh_where_it_differs() {
         }),
     });
     update(&mut a, Action::Loaded(Ok(Box::new(s))));
-    let rules = skyroute_core::rules::Rules::for_scenario(&a.scenario);
+    let rules = skyroute_core::rules::Rules::for_scenario(a.scenario());
     let fresh = skyroute_core::plan::plan(&rules, false).expect("plans");
     assert_eq!(
-        a.plan.plan.route.as_ref().map(|r| &r.cells),
+        a.plan().plan.route.as_ref().map(|r| &r.cells),
         fresh.route.as_ref().map(|r| &r.cells)
     );
-    assert_ne!(a.plan.plan.route, Some(before), "the wall matters");
+    assert_ne!(a.plan().plan.route, Some(before), "the wall matters");
 }
 
 fn colours_of(t: &Terminal<TestBackend>, glyph: char) -> Vec<Color> {
@@ -271,95 +288,96 @@ fn no_size_makes_it_panic() {
 #[test]
 fn amax_change_replans_and_keeps_a_ghost() {
     let mut a = app("case1.toml");
-    let before = a.plan.plan.terms.unwrap().total;
+    let before = a.plan().plan.terms.unwrap().total;
     update(&mut a, Action::Amax(-5.0));
-    assert_eq!(a.scenario.limits.amax_deg, 40.0);
-    let after = a.plan.plan.terms.unwrap().total;
+    assert_eq!(a.scenario().limits.amax_deg, 40.0);
+    let after = a.plan().plan.terms.unwrap().total;
     assert!(after > before, "a tighter Amax cannot be cheaper");
-    let ghost = a.ghost.as_ref().expect("the previous plan is kept");
+    let ghost = a.ghost().expect("the previous plan is kept");
     assert!((ghost.plan.terms.unwrap().total - before).abs() < 1e-12);
     // The same planner as the command line.
     let p = skyroute_core::plan::plan(
-        &skyroute_core::rules::Rules::for_scenario(&a.scenario),
+        &skyroute_core::rules::Rules::for_scenario(a.scenario()),
         false,
     )
     .unwrap();
     assert_eq!(
         p.route.unwrap().cells,
-        a.plan.plan.route.as_ref().unwrap().cells
+        a.plan().plan.route.as_ref().unwrap().cells
     );
     // Limits clamp to their ranges.
     for _ in 0..50 {
         update(&mut a, Action::Amax(5.0));
     }
-    assert_eq!(a.scenario.limits.amax_deg, 180.0);
+    assert_eq!(a.scenario().limits.amax_deg, 180.0);
 }
 
 #[test]
 fn dmax_toggles_off_and_back_and_separation_moves() {
     let mut a = app("case1.toml");
     update(&mut a, Action::DmaxToggle);
-    assert_eq!(a.scenario.limits.dmax_nmi, None);
+    assert_eq!(a.scenario().limits.dmax_nmi, None);
     update(&mut a, Action::Dmax(2.0));
-    assert_eq!(a.scenario.limits.dmax_nmi, None, "no change while off");
+    assert_eq!(a.scenario().limits.dmax_nmi, None, "no change while off");
     update(&mut a, Action::DmaxToggle);
-    assert_eq!(a.scenario.limits.dmax_nmi, Some(20.0));
+    assert_eq!(a.scenario().limits.dmax_nmi, Some(20.0));
     update(&mut a, Action::Dmax(-2.0));
-    assert_eq!(a.scenario.limits.dmax_nmi, Some(18.0));
+    assert_eq!(a.scenario().limits.dmax_nmi, Some(18.0));
     update(&mut a, Action::Separation(0.5));
-    assert_eq!(a.scenario.limits.separation_nmi, 5.5);
-    let sep = a.plan.plan.min_separation.as_ref().unwrap().distance_nmi;
+    assert_eq!(a.scenario().limits.separation_nmi, 5.5);
+    let sep = a.plan().plan.min_separation.as_ref().unwrap().distance_nmi;
     assert!(sep >= 5.5);
 }
 
 #[test]
 fn stepping_forward_and_back_replays_the_same_search() {
     let mut a = app("case1.toml");
-    assert!(a.search.is_done(), "the app opens on a finished plan");
+    assert!(a.search().is_done(), "the app opens on a finished plan");
     update(&mut a, Action::Step);
-    assert_eq!(a.steps, 1, "stepping a finished search starts it over");
+    assert_eq!(a.steps(), 1, "stepping a finished search starts it over");
     for _ in 0..9 {
         update(&mut a, Action::Step);
     }
-    let tenth = a.search.last_expansion().clone();
+    let tenth = a.search().last_expansion().clone();
     update(&mut a, Action::Step);
     update(&mut a, Action::StepBack);
-    assert_eq!(a.steps, 10);
-    let again = a.search.last_expansion();
+    assert_eq!(a.steps(), 10);
+    let again = a.search().last_expansion();
     assert_eq!(
         (again.state, again.g, again.successors.len()),
         (tenth.state, tenth.g, tenth.successors.len())
     );
     update(&mut a, Action::RunToEnd);
-    assert!(a.search.is_done());
+    assert!(a.search().is_done());
     assert_eq!(
-        a.search.route().unwrap().cells,
-        a.plan.plan.route.as_ref().unwrap().cells
+        a.search().route().unwrap().cells,
+        a.plan().plan.route.as_ref().unwrap().cells
     );
     // Animation steps on ticks and stops at the end.
     update(&mut a, Action::ToggleRun);
-    assert!(a.animating && a.steps == 0);
+    assert!(a.is_animating() && a.steps() == 0);
     update(&mut a, Action::Tick(std::time::Duration::from_millis(33)));
-    assert_eq!(a.steps, skyroute::ui::app::ANIMATION_STEPS);
+    assert_eq!(a.steps(), skyroute::ui::app::ANIMATION_STEPS);
 }
 
 #[test]
 fn inspector_moves_the_cursor_and_edits() {
     let mut a = app("tight_amax.toml");
     update(&mut a, Action::ToggleInspect);
-    assert_eq!(a.mode, Mode::Inspect);
-    let (c, r) = a.cursor;
+    assert_eq!(a.mode(), Mode::Inspect);
+    let (c, r) = a.cursor();
     update(&mut a, Action::Move(Dir::East));
     update(&mut a, Action::Move(Dir::North));
-    assert_eq!(a.cursor, (c + 1, r + 1));
+    assert_eq!(a.cursor(), (c + 1, r + 1));
     // Put a restricted cell on the route: the replan avoids it.
-    let route = a.plan.plan.route.clone().unwrap();
+    let route = a.plan().plan.route.clone().unwrap();
     let on_route = route.cells[route.cells.len() / 2];
-    a.cursor = a.scenario.grid.col_row(on_route);
+    let cell = a.scenario().grid.col_row(on_route);
+    cursor_to(&mut a, cell);
     update(&mut a, Action::ToggleCell);
-    assert!(a.rules.static_obstacles().is_restricted_cell(on_route));
+    assert!(a.rules().static_obstacles().is_restricted_cell(on_route));
     assert!(
-        !a.plan
+        !a.plan()
             .plan
             .route
             .as_ref()
@@ -368,38 +386,38 @@ fn inspector_moves_the_cursor_and_edits() {
             .contains(&on_route)
     );
     update(&mut a, Action::ToggleCell);
-    assert!(!a.rules.static_obstacles().is_restricted_cell(on_route));
+    assert!(!a.rules().static_obstacles().is_restricted_cell(on_route));
     // Move the end gate.
-    a.cursor = (20, 20);
+    cursor_to(&mut a, (20, 20));
     update(&mut a, Action::SetGoal);
-    assert_eq!(a.rules.goal, a.scenario.grid.id(20, 20));
+    assert_eq!(a.rules().goal, a.scenario().grid.id(20, 20));
     assert_eq!(
-        *a.plan.plan.route.as_ref().unwrap().cells.last().unwrap(),
-        a.rules.goal
+        *a.plan().plan.route.as_ref().unwrap().cells.last().unwrap(),
+        a.rules().goal
     );
     // An obstacle on a gate, or a gate in an obstacle, is refused with a
     // message, and nothing changes.
-    let before = a.scenario.clone();
+    let before = a.scenario().clone();
     update(&mut a, Action::ToggleCell);
-    assert_eq!(a.scenario, before);
+    assert_eq!(*a.scenario(), before);
     assert!(
-        a.message.as_ref().unwrap().contains("not applied"),
+        a.message().unwrap().contains("not applied"),
         "{:?}",
-        a.message
+        a.message()
     );
-    a.cursor = (5, 5);
+    cursor_to(&mut a, (5, 5));
     update(&mut a, Action::ToggleCell);
-    let with_cell = a.scenario.clone();
+    let with_cell = a.scenario().clone();
     assert_ne!(with_cell, before);
     update(&mut a, Action::SetStart);
-    assert_eq!(a.scenario, with_cell);
+    assert_eq!(*a.scenario(), with_cell);
     assert!(
-        a.message.as_ref().unwrap().contains("not applied"),
+        a.message().unwrap().contains("not applied"),
         "{:?}",
-        a.message
+        a.message()
     );
     update(&mut a, Action::ToggleInspect);
-    assert_eq!(a.mode, Mode::Normal);
+    assert_eq!(a.mode(), Mode::Normal);
 }
 
 fn temp_dir(tag: &str) -> PathBuf {
@@ -412,13 +430,16 @@ fn temp_dir(tag: &str) -> PathBuf {
 fn saving_writes_a_file_that_plan_loads_back() {
     let dir = temp_dir("save");
     let mut a = app("case1.toml");
-    a.save_path = dir.join("saved.toml");
+    a.set_save_path(dir.join("saved.toml"));
     update(&mut a, Action::Amax(-5.0));
     // `update` does no I/O: it asks for the save.
     let effect = update(&mut a, Action::Save);
     assert_eq!(
         effect,
-        Some(Effect::Save(a.save_path.clone(), a.scenario.to_toml()))
+        Some(Effect::Save(
+            a.save_path().to_path_buf(),
+            a.scenario().to_toml()
+        ))
     );
     assert_eq!(
         std::fs::read_dir(&dir).unwrap().count(),
@@ -426,8 +447,8 @@ fn saving_writes_a_file_that_plan_loads_back() {
         "nothing written"
     );
     let _ = dispatch(&mut a, Action::Save);
-    let back = Scenario::load(&a.save_path).unwrap();
-    assert_eq!(back, a.scenario);
+    let back = Scenario::load(a.save_path()).unwrap();
+    assert_eq!(back, *a.scenario());
     assert!(
         std::fs::read_dir(&dir).unwrap().count() == 1,
         "no temporary file left"
@@ -452,9 +473,9 @@ fn a_failed_save_leaves_what_was_there() {
         "no temporary file left"
     );
     let mut a = app("case1.toml");
-    a.save_path = target;
+    a.set_save_path(target);
     let _ = dispatch(&mut a, Action::Save);
-    assert!(a.message.as_ref().unwrap().contains("save failed"));
+    assert!(a.message().unwrap().contains("save failed"));
 }
 
 #[test]
@@ -467,15 +488,15 @@ fn reloading_a_bad_file_keeps_the_scenario_and_says_why() {
     let mut a = App::new(s.clone(), Some(file.clone())).unwrap();
     std::fs::write(&file, text.replace("speed_kt = 450.0", "speed_kt = -1.0")).unwrap();
     let _ = dispatch(&mut a, Action::Reload);
-    assert_eq!(a.scenario, s);
-    let m = a.message.clone().unwrap();
+    assert_eq!(*a.scenario(), s);
+    let m = a.message().unwrap().to_string();
     assert!(
         m.contains("aircraft.speed_kt") && m.contains("kept the current scenario"),
         "{m}"
     );
     std::fs::write(&file, text.replace("amax_deg = 45.0", "amax_deg = 60.0")).unwrap();
     let _ = dispatch(&mut a, Action::Reload);
-    assert_eq!(a.scenario.limits.amax_deg, 60.0);
+    assert_eq!(a.scenario().limits.amax_deg, 60.0);
 }
 
 #[test]
@@ -484,35 +505,35 @@ fn playback_moves_on_ticks_and_replans_at_the_update() {
     update(&mut a, Action::TogglePlay);
     assert!(a.is_animating());
     update(&mut a, Action::Tick(std::time::Duration::from_secs(10)));
-    let p = a.playback.as_ref().unwrap();
-    assert_eq!(p.sim.now(), 80.0, "10 s at x8");
-    assert_eq!(p.sim.replans().len(), 1);
+    let p = a.playback().unwrap();
+    assert_eq!(p.sim().now(), 80.0, "10 s at x8");
+    assert_eq!(p.sim().replans().len(), 1);
     update(&mut a, Action::Tick(std::time::Duration::from_secs(10)));
-    let p = a.playback.as_ref().unwrap();
-    assert_eq!(p.sim.replans().len(), 2, "the update at 120 s replanned");
-    assert!(p.ghost.is_some());
+    let p = a.playback().unwrap();
+    assert_eq!(p.sim().replans().len(), 2, "the update at 120 s replanned");
+    assert!(p.ghost().is_some());
     assert!(
-        a.events
+        a.events()
             .iter()
             .any(|e| e.contains("forecast update at 120 s")),
         "{:?}",
-        a.events
+        a.events()
     );
     update(&mut a, Action::Scrub(-100.0));
-    assert_eq!(a.playback.as_ref().unwrap().sim.now(), 60.0);
+    assert_eq!(a.playback().unwrap().sim().now(), 60.0);
     update(&mut a, Action::Rewind);
-    assert!(a.playback.is_none());
+    assert!(a.playback().is_none());
 }
 
 #[test]
 fn random_scenarios_are_seeded() {
     let mut a = app("case1.toml");
     update(&mut a, Action::Random);
-    let first = a.scenario.clone();
-    assert!(a.plan.plan.route.is_some());
+    let first = a.scenario().clone();
+    assert!(a.plan().plan.route.is_some());
     let mut b = app("case1.toml");
     update(&mut b, Action::Random);
-    assert_eq!(b.scenario, first, "same seed, same scenario");
+    assert_eq!(*b.scenario(), first, "same seed, same scenario");
 }
 
 #[test]
@@ -672,7 +693,7 @@ fn a_large_map_zoomed_out_shows_its_density_and_pans() {
     let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/movingai/random512-25-0.map");
     let s = skyroute_core::movingai::load_map(&map).unwrap();
     let mut a = App::new(s, None).unwrap();
-    a.show_timings = false;
+    a.set_show_timings(false);
     let f = frame(&a, 120, 40);
     let map_text: String = f
         .lines()
@@ -703,7 +724,7 @@ fn a_large_map_zoomed_out_shows_its_density_and_pans() {
 #[test]
 fn a_scenario_too_big_to_search_is_refused_and_the_current_one_kept() {
     let mut a = app("case1.toml");
-    let before = a.scenario.clone();
+    let before = a.scenario().clone();
     let big = Scenario::from_toml(
         "big",
         "name = \"big\"\n[grid]\ncols = 363\nrows = 363\ncell_nmi = 1.0\n\
@@ -713,12 +734,8 @@ fn a_scenario_too_big_to_search_is_refused_and_the_current_one_kept() {
     )
     .unwrap();
     update(&mut a, Action::Loaded(Ok(Box::new(big))));
-    assert_eq!(a.scenario, before);
-    assert!(
-        a.message.as_ref().unwrap().contains("states"),
-        "{:?}",
-        a.message
-    );
+    assert_eq!(*a.scenario(), before);
+    assert!(a.message().unwrap().contains("states"), "{:?}", a.message());
     // Everything still draws, the inspector included.
     keys(&mut a, "i");
     assert!(frame(&a, 80, 24).contains("Case 1"));
@@ -741,11 +758,11 @@ fn reload_reads_a_moving_ai_map_again() {
     )
     .unwrap();
     let _ = dispatch(&mut a, Action::Reload);
-    assert!(a.message.is_none(), "{:?}", a.message);
+    assert!(a.message().is_none(), "{:?}", a.message());
     assert!(
-        a.rules
+        a.rules()
             .static_obstacles()
-            .is_restricted_cell(a.scenario.grid.id(2, 3))
+            .is_restricted_cell(a.scenario().grid.id(2, 3))
     );
 }
 
@@ -755,26 +772,27 @@ fn zoom_and_pan_start_from_the_fitted_scale_and_the_view_follows_the_cursor() {
     let fit = a.layout().fit_sy;
     assert_eq!(fit, 2, "30 rows in 80 x 24: two grid rows per terminal row");
     update(&mut a, Action::Move(Dir::East));
-    assert_eq!(a.view.zoom, Some(fit), "panning does not zoom");
+    assert_eq!(a.view().zoom, Some(fit), "panning does not zoom");
     update(&mut a, Action::Fit);
     update(&mut a, Action::Zoom(false));
     assert_eq!(
-        a.view.zoom, None,
+        a.view().zoom,
+        None,
         "zooming out of the fitted view stays fitted"
     );
     update(&mut a, Action::Zoom(true));
-    assert_eq!(a.view.zoom, Some(1));
+    assert_eq!(a.view().zoom, Some(1));
     update(&mut a, Action::ToggleInspect);
     for _ in 0..29 {
         update(&mut a, Action::Move(Dir::East));
     }
     let lay = a.layout();
     let vis_cols = (lay.map.width as u32 - 2) / 2;
-    let (ox, _) = a.view.origin;
+    let (ox, _) = a.view().origin;
     assert!(
-        ox <= a.cursor.0 && a.cursor.0 < ox + vis_cols,
+        ox <= a.cursor().0 && a.cursor().0 < ox + vis_cols,
         "cursor {:?} outside from {ox}",
-        a.cursor
+        a.cursor()
     );
 }
 

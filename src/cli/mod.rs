@@ -229,11 +229,11 @@ fn run_tui(args: TuiArgs) -> ExitCode {
         Err(e) => return usage_error(e),
     };
     if let Some(p) = args.save {
-        app.save_path = p;
+        app.set_save_path(p);
     }
     if let Some(seed) = args.random {
         // R goes on to the next seed from here.
-        app.seed = seed;
+        app.set_seed(seed);
     }
     let look = Look {
         ascii: args.ascii,

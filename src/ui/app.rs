@@ -9,7 +9,7 @@ use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
 use skyroute_core::search::{JumpPoints, Outcome, Search, Step};
 use skyroute_core::simulation::Simulator;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 /// What the keys do at the moment.
@@ -25,7 +25,7 @@ pub enum Mode {
 }
 
 impl Mode {
-    pub fn name(self) -> &'static str {
+    pub(in crate::ui) fn name(self) -> &'static str {
         match self {
             Mode::Normal => "map",
             Mode::Inspect => "inspector",
@@ -69,57 +69,172 @@ impl View {
 
 /// Flight playback.
 pub struct Playback {
-    pub sim: Simulator,
-    pub playing: bool,
+    pub(in crate::ui) sim: Simulator,
+    pub(in crate::ui) playing: bool,
     /// Simulated seconds per wall-clock second.
-    pub speed: f64,
+    pub(in crate::ui) speed: f64,
     /// The route flown before the latest replan in flight.
-    pub ghost: Option<Vec<CellId>>,
+    pub(in crate::ui) ghost: Option<Vec<CellId>>,
 }
 
-/// The whole state of the application.
+/// The whole state of the application. Its fields are the UI's own (the
+/// update handlers and the widgets read and write them); outside the UI, it
+/// is read through the methods below.
 pub struct App {
-    pub scenario: Scenario,
+    pub(in crate::ui) scenario: Scenario,
     /// The file the scenario came from, for reloading.
-    pub source: Option<PathBuf>,
+    pub(in crate::ui) source: Option<PathBuf>,
     /// Where `w` saves.
-    pub save_path: PathBuf,
-    pub mode: Mode,
+    pub(in crate::ui) save_path: PathBuf,
+    pub(in crate::ui) mode: Mode,
     /// How far the help screen is scrolled.
-    pub help_scroll: u16,
-    pub rules: Rules,
+    pub(in crate::ui) help_scroll: u16,
+    pub(in crate::ui) rules: Rules,
     /// The stepping search: the one planner, stepped.
-    pub search: Search,
+    pub(in crate::ui) search: Search,
     /// Expansions made by the stepping search so far.
-    pub steps: u64,
+    pub(in crate::ui) steps: u64,
     /// What the search has rejected where, for the inspector. A replan
     /// outside the inspector runs the search without noting (the cheaper
     /// way); the inspector then notes it again ([`App::ensure_notes`]).
-    pub notes: Vec<CellNote>,
+    pub(in crate::ui) notes: Vec<CellNote>,
     /// Whether `notes` are those of the search as far as it has run.
-    pub notes_current: bool,
+    pub(in crate::ui) notes_current: bool,
     /// The latest finished plan, and the one before it (drawn as a ghost).
-    pub plan: PlanView,
-    pub ghost: Option<PlanView>,
-    pub animating: bool,
+    pub(in crate::ui) plan: PlanView,
+    pub(in crate::ui) ghost: Option<PlanView>,
+    pub(in crate::ui) animating: bool,
     /// Whether the open and closed sets stay drawn once the search ended.
-    pub show_sets: bool,
-    pub playback: Option<Playback>,
-    pub cursor: (u32, u32),
-    pub view: View,
+    pub(in crate::ui) show_sets: bool,
+    pub(in crate::ui) playback: Option<Playback>,
+    pub(in crate::ui) cursor: (u32, u32),
+    pub(in crate::ui) view: View,
     /// The event log, newest last.
-    pub events: Vec<String>,
+    pub(in crate::ui) events: Vec<String>,
     /// A message for the status line (errors, saves).
-    pub message: Option<String>,
+    pub(in crate::ui) message: Option<String>,
     /// Dmax to restore when the limit is switched back on.
-    pub dmax_off: Option<f64>,
-    pub seed: u64,
+    pub(in crate::ui) dmax_off: Option<f64>,
+    pub(in crate::ui) seed: u64,
     /// Show wall-clock timings (off for `render` and tests, whose frames
     /// must not depend on the machine).
-    pub show_timings: bool,
+    pub(in crate::ui) show_timings: bool,
     /// The terminal size of the last frame (the event loop sets it; 80 x 24
     /// until then), so that zooming and panning work from what is shown.
-    pub viewport: (u16, u16),
+    pub(in crate::ui) viewport: (u16, u16),
+}
+
+impl Playback {
+    /// The simulator flying the route.
+    pub fn sim(&self) -> &Simulator {
+        &self.sim
+    }
+
+    /// The route flown before the latest replan in flight, if one changed it.
+    pub fn ghost(&self) -> Option<&[CellId]> {
+        self.ghost.as_deref()
+    }
+}
+
+/// Reading the state, and the few settings the command line and the tests
+/// make.
+impl App {
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The rules compiled from the scenario as it is.
+    pub fn rules(&self) -> &Rules {
+        &self.rules
+    }
+
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The stepping search, as far as it has run.
+    pub fn search(&self) -> &Search {
+        &self.search
+    }
+
+    /// Expansions made by the stepping search so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// What the search rejected where, one note per grid cell.
+    pub fn notes(&self) -> &[CellNote] {
+        &self.notes
+    }
+
+    /// Whether the notes are those of the search as far as it has run (a
+    /// replan outside the inspector does not note).
+    pub fn notes_current(&self) -> bool {
+        self.notes_current
+    }
+
+    /// The latest finished plan.
+    pub fn plan(&self) -> &PlanView {
+        &self.plan
+    }
+
+    /// The plan before the latest one.
+    pub fn ghost(&self) -> Option<&PlanView> {
+        self.ghost.as_ref()
+    }
+
+    /// The flight, once it has been started.
+    pub fn playback(&self) -> Option<&Playback> {
+        self.playback.as_ref()
+    }
+
+    /// The inspector's cursor: grid column and row.
+    pub fn cursor(&self) -> (u32, u32) {
+        self.cursor
+    }
+
+    pub fn view(&self) -> View {
+        self.view
+    }
+
+    /// The event log, newest last.
+    pub fn events(&self) -> &[String] {
+        &self.events
+    }
+
+    /// The status line's message, if the last action left one.
+    pub fn message(&self) -> Option<&str> {
+        self.message.as_deref()
+    }
+
+    /// Where `w` saves.
+    pub fn save_path(&self) -> &Path {
+        &self.save_path
+    }
+
+    pub fn set_save_path(&mut self, path: PathBuf) {
+        self.save_path = path;
+    }
+
+    /// The seed of the random scenario shown; `R` goes on to the next.
+    pub fn set_seed(&mut self, seed: u64) {
+        self.seed = seed;
+    }
+
+    /// Whether the panel shows wall-clock timings (frames that must not
+    /// depend on the machine hide them).
+    pub fn set_show_timings(&mut self, show: bool) {
+        self.show_timings = show;
+    }
+
+    /// Empties the notes without marking them stale, so that the first use
+    /// of the inspector indexes past their end and panics: how the e2e test
+    /// checks that a panic inside the UI gives the terminal back. Nothing
+    /// else has a use for it.
+    #[doc(hidden)]
+    pub fn forget_notes(&mut self) {
+        self.notes.clear();
+    }
 }
 
 /// Expansions per frame when the search is animated.
@@ -260,18 +375,18 @@ impl App {
     }
 
     /// The grid cell under the cursor.
-    pub fn cursor_cell(&self) -> CellId {
+    pub(in crate::ui) fn cursor_cell(&self) -> CellId {
         self.scenario.grid.id(self.cursor.0, self.cursor.1)
     }
 
     /// The time the map shows: the flight's clock, or 0.
-    pub fn display_time(&self) -> f64 {
+    pub(in crate::ui) fn display_time(&self) -> f64 {
         self.playback.as_ref().map_or(0.0, |p| p.sim.now())
     }
 
     /// The weather the map shows: the flight's forecast in force, or the
     /// scenario's at t = 0.
-    pub fn weather_in_force(&self) -> &[Weather] {
+    pub(in crate::ui) fn weather_in_force(&self) -> &[Weather] {
         match self.playback.as_ref() {
             Some(p) => p.sim.forecast().0,
             None => &self.scenario.weather,
@@ -279,7 +394,7 @@ impl App {
     }
 
     /// The position of the airplane, if the flight is playing or paused.
-    pub fn airplane(&self) -> Option<(Vec2, Option<f64>)> {
+    pub(in crate::ui) fn airplane(&self) -> Option<(Vec2, Option<f64>)> {
         self.playback
             .as_ref()
             .map(|p| p.sim.position_at(p.sim.now()))

@@ -88,7 +88,7 @@ pub fn scale_for(app: &App, zoom: Option<u32>, w: u16, h: u16) -> Scale {
 }
 
 impl App {
-    /// The layout of the last drawn frame (see [`App::viewport`]).
+    /// The layout of the last drawn frame (80 x 24 before the first).
     pub fn layout(&self) -> MapLayout {
         let (w, h) = self.viewport;
         map_layout(self, Rect::new(0, 0, w, h))
