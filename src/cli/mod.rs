@@ -6,6 +6,7 @@
 pub mod movingai;
 pub mod report;
 
+use crate::error::Error;
 use clap::{Parser, Subcommand, ValueEnum};
 use skyroute_core::plan::{plan, relaxations};
 use skyroute_core::random::{RandomSpec, random_scenario};
@@ -135,6 +136,15 @@ fn usage_error(msg: String) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// Prints an error of the UI; bad input exits 2, a terminal that fails 1.
+fn ui_error(e: Error) -> ExitCode {
+    eprintln!("skyroute: {e}");
+    match e {
+        Error::Keys { .. } | Error::Setup(_) => ExitCode::from(2),
+        Error::Terminal(_) => ExitCode::from(1),
+    }
+}
+
 /// Loads a scenario file (TOML, or a Moving AI map), printing the error.
 fn load(file: &Path) -> Result<Scenario, ExitCode> {
     Scenario::open(file).map_err(|e| {
@@ -226,7 +236,7 @@ fn run_tui(args: TuiArgs) -> ExitCode {
     };
     let mut app = match App::new(scenario, source) {
         Ok(a) => a,
-        Err(e) => return usage_error(e),
+        Err(e) => return ui_error(e),
     };
     if let Some(p) = args.save {
         app.set_save_path(p);
@@ -241,10 +251,7 @@ fn run_tui(args: TuiArgs) -> ExitCode {
     };
     match crate::ui::run(app, look) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("skyroute: terminal: {e}");
-            ExitCode::from(1)
-        }
+        Err(e) => ui_error(e),
     }
 }
 
@@ -269,7 +276,7 @@ pub fn run(cli: Cli) -> ExitCode {
             };
             let keys = match parse_keys(&keys) {
                 Ok(k) => k,
-                Err(e) => return usage_error(e),
+                Err(e) => return ui_error(e),
             };
             let s = match load(&file) {
                 Ok(s) => s,
@@ -277,7 +284,7 @@ pub fn run(cli: Cli) -> ExitCode {
             };
             let app = match App::new(s, Some(file)) {
                 Ok(a) => a,
-                Err(e) => return usage_error(e),
+                Err(e) => return ui_error(e),
             };
             let look = Look {
                 ascii,

@@ -2,6 +2,7 @@
 //! stepping the search, noting what it rejected). `update` changes it in
 //! reply to actions; nothing here draws, reads the terminal or does I/O.
 
+use crate::error::Error;
 use skyroute_core::model::airspace::{CellId, Weather};
 use skyroute_core::model::geometry::Vec2;
 use skyroute_core::plan::{Plan, Relaxations, relaxations};
@@ -242,9 +243,9 @@ pub const ANIMATION_STEPS: u64 = 25;
 
 impl App {
     /// A new app on a scenario, planned at once.
-    pub fn new(scenario: Scenario, source: Option<PathBuf>) -> Result<App, String> {
+    pub fn new(scenario: Scenario, source: Option<PathBuf>) -> Result<App, Error> {
         let rules = Rules::for_scenario(&scenario);
-        let mut search = Search::new(rules.clone(), false).map_err(|e| e.to_string())?;
+        let mut search = Search::new(rules.clone(), false)?;
         // The map shows what a step shows: every state A* expands.
         search.set_jump_points(JumpPoints::Off);
         let n = scenario.grid.cell_count();

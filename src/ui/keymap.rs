@@ -5,6 +5,7 @@
 
 use super::action::{Action, Dir};
 use super::app::Mode;
+use crate::error::Error;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 /// A key: a code and whether Ctrl is held (Shift is in the character).
@@ -145,7 +146,7 @@ pub fn key_of(e: &KeyEvent) -> Key {
 /// The keys written as `--keys` takes them: characters stand for
 /// themselves, and `<Enter>`, `<Esc>`, `<Space>`, `<Left>`, `<Right>`,
 /// `<Up>`, `<Down>`, `<Tab>` and `<C-c>` for those keys.
-pub fn parse_keys(s: &str) -> Result<Vec<Key>, String> {
+pub fn parse_keys(s: &str) -> Result<Vec<Key>, Error> {
     let mut out = Vec::new();
     let mut rest = s;
     while let Some(c) = rest.chars().next() {
@@ -166,7 +167,11 @@ pub fn parse_keys(s: &str) -> Result<Vec<Key>, String> {
                 "lt" => ch('<'),
                 "gt" => ch('>'),
                 "c-c" => ctrl('c'),
-                _ => return Err(format!("unknown key name `<{name}>` in --keys")),
+                _ => {
+                    return Err(Error::Keys {
+                        name: name.to_string(),
+                    });
+                }
             };
             out.push(key);
             rest = &rest[end + 1..];

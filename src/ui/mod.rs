@@ -20,6 +20,7 @@ pub use action::{Action, Dir, Effect};
 pub use effect::save_atomic;
 pub use update::update;
 
+use crate::error::Error;
 use app::App;
 use ratatui::crossterm::event::{self, Event, KeyEventKind};
 use render::render;
@@ -33,18 +34,18 @@ const FRAME: Duration = Duration::from_millis(33);
 
 /// Runs the UI until the user quits. The terminal is restored whatever
 /// happens (ratatui's panic hook restores it before a panic is reported).
-pub fn run(app: App, look: Look) -> io::Result<()> {
+pub fn run(app: App, look: Look) -> Result<(), Error> {
     let mut terminal = match ratatui::try_init() {
         Ok(t) => t,
         Err(e) => {
             // It may have got as far as raw mode: undo what it did.
             ratatui::restore();
-            return Err(e);
+            return Err(Error::Terminal(e));
         }
     };
     let result = event_loop(&mut terminal, app, look);
     ratatui::restore();
-    result
+    result.map_err(Error::Terminal)
 }
 
 fn event_loop(terminal: &mut ratatui::DefaultTerminal, mut app: App, look: Look) -> io::Result<()> {
