@@ -131,7 +131,7 @@ pub fn lookup(mode: Mode, key: Key) -> Option<Action> {
 }
 
 /// The key of a crossterm key event.
-pub fn key_of(e: &KeyEvent) -> Key {
+pub(in crate::ui) fn key_of(e: &KeyEvent) -> Key {
     let ctrl = e.modifiers.contains(KeyModifiers::CONTROL);
     let code = match e.code {
         // Some terminals send Shift+letter as a lowercase char with SHIFT.

@@ -10,8 +10,8 @@ use ratatui::layout::{Constraint, Layout, Rect};
 const PANEL_MIN: u16 = 40;
 
 /// The smallest terminal the UI draws in.
-pub const MIN_WIDTH: u16 = 60;
-pub const MIN_HEIGHT: u16 = 18;
+pub(in crate::ui) const MIN_WIDTH: u16 = 60;
+pub(in crate::ui) const MIN_HEIGHT: u16 = 18;
 
 /// Where things go in a terminal of a given size.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -27,7 +27,7 @@ pub struct MapLayout {
 /// The layout of the UI over `area`: the map takes the width it needs at
 /// its scale (leaving the panel at least PANEL_MIN columns), the panel the
 /// rest, the footer the last row.
-pub fn map_layout(app: &App, area: Rect) -> MapLayout {
+pub(in crate::ui) fn map_layout(app: &App, area: Rect) -> MapLayout {
     let [body, footer] = Layout::vertical([Constraint::Min(1), Constraint::Length(1)]).areas(area);
     let avail = body.width.saturating_sub(PANEL_MIN).max(12);
     let (w, h) = (avail - 2, body.height.saturating_sub(2));
@@ -60,7 +60,7 @@ pub struct Scale {
 
 /// The scale that fits the grid into `w x h` terminal cells (terminal cells
 /// being about twice as tall as wide), or the view's zoom.
-pub fn scale_for(app: &App, zoom: Option<u32>, w: u16, h: u16) -> Scale {
+fn scale_for(app: &App, zoom: Option<u32>, w: u16, h: u16) -> Scale {
     let g = app.scenario.grid;
     let (w, h) = (w.max(1) as f64, h.max(1) as f64);
     // Square cells: a terminal cell is about twice as tall as wide, so a

@@ -61,7 +61,7 @@ fn ascii_guard(look: Look, area: Rect, buf: &mut Buffer) {
 
 /// Renders the UI into a fresh buffer of `w x h` and returns it as text,
 /// one line per row, trailing spaces trimmed.
-pub fn render_to_string(app: &App, look: Look, w: u16, h: u16) -> String {
+pub(in crate::ui) fn render_to_string(app: &App, look: Look, w: u16, h: u16) -> String {
     let area = Rect::new(0, 0, w, h);
     let mut buf = Buffer::empty(area);
     render(app, look, area, &mut buf);

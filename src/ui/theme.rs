@@ -70,24 +70,6 @@ pub enum Layer {
 }
 
 impl Layer {
-    pub const ALL: [Layer; 15] = [
-        Layer::Free,
-        Layer::OutsideCorridor,
-        Layer::Reference,
-        Layer::Open,
-        Layer::Closed,
-        Layer::Ghost,
-        Layer::Weather,
-        Layer::Restricted,
-        Layer::Ring,
-        Layer::Route,
-        Layer::Current,
-        Layer::Start,
-        Layer::Goal,
-        Layer::Traffic,
-        Layer::Airplane,
-    ];
-
     /// The glyph, Unicode or ASCII.
     pub fn glyph(self, ascii: bool) -> char {
         let (u, a) = match self {
@@ -112,32 +94,11 @@ impl Layer {
 
     /// Whether the glyph fills its cell (and so repeats across a cell two
     /// columns wide) rather than marking a point.
-    pub fn is_fill(self) -> bool {
+    pub(in crate::ui) fn is_fill(self) -> bool {
         matches!(
             self,
             Layer::Free | Layer::OutsideCorridor | Layer::Weather | Layer::Restricted
         )
-    }
-
-    /// What the legend calls it.
-    pub fn name(self) -> &'static str {
-        match self {
-            Layer::Free => "free",
-            Layer::OutsideCorridor => "outside Dmax",
-            Layer::Reference => "reference route",
-            Layer::Closed => "expanded",
-            Layer::Open => "open",
-            Layer::Weather => "weather",
-            Layer::Restricted => "restricted area",
-            Layer::Ring => "separation ring",
-            Layer::Ghost => "previous route",
-            Layer::Route => "route",
-            Layer::Current => "expanding",
-            Layer::Start => "start gate",
-            Layer::Goal => "end gate",
-            Layer::Traffic => "traffic",
-            Layer::Airplane => "own aircraft",
-        }
     }
 }
 
@@ -196,7 +157,7 @@ fn color(t: Tint, mode: ColorMode) -> Color {
 }
 
 /// The style of a map cell of a layer.
-pub fn layer_style(l: Layer, mode: ColorMode) -> Style {
+pub(in crate::ui) fn layer_style(l: Layer, mode: ColorMode) -> Style {
     if mode == ColorMode::None {
         return match l {
             Layer::Route | Layer::Airplane | Layer::Current => {
@@ -217,12 +178,12 @@ pub fn layer_style(l: Layer, mode: ColorMode) -> Style {
 }
 
 /// The style of the cursor cell: the layer's, reversed.
-pub fn cursor_style(l: Layer, mode: ColorMode) -> Style {
+pub(in crate::ui) fn cursor_style(l: Layer, mode: ColorMode) -> Style {
     layer_style(l, mode).add_modifier(Modifier::REVERSED)
 }
 
 /// Dim text in the panel.
-pub fn dim(mode: ColorMode) -> Style {
+pub(in crate::ui) fn dim(mode: ColorMode) -> Style {
     match mode {
         ColorMode::None => Style::default(),
         _ => Style::default().add_modifier(Modifier::DIM),
@@ -230,12 +191,12 @@ pub fn dim(mode: ColorMode) -> Style {
 }
 
 /// Emphasised text in the panel.
-pub fn strong() -> Style {
+pub(in crate::ui) fn strong() -> Style {
     Style::default().add_modifier(Modifier::BOLD)
 }
 
 /// Text that reports a problem.
-pub fn warn(mode: ColorMode) -> Style {
+pub(in crate::ui) fn warn(mode: ColorMode) -> Style {
     match mode {
         ColorMode::None => Style::default().add_modifier(Modifier::BOLD),
         m => Style::default()

@@ -6,7 +6,7 @@ use super::inspector::inspector_lines;
 use super::legend::legend_lines;
 use super::plan::plan_lines;
 use super::{frame_block, head, mmss, text};
-use crate::ui::app::{App, Mode};
+use crate::ui::app::{App, Mode, Playback};
 use crate::ui::layout::Scale;
 use crate::ui::theme::{Look, dim, strong, warn};
 use ratatui::buffer::Buffer;
@@ -44,93 +44,12 @@ impl Widget for Panel<'_> {
             Span::styled(" nmi", dim(look.color)),
         ]));
         plan_lines(app, look, &app.plan, app.ghost.as_ref(), &mut lines);
-        // The search.
-        let st = app.search.stats();
-        let state = if app.search.is_done() {
-            if app.search.route().is_some() {
-                "done: found"
-            } else {
-                "done: no route"
-            }
-        } else if app.animating {
-            "running"
-        } else if app.steps == 0 {
-            "ready"
-        } else {
-            "paused"
-        };
-        lines.push(Line::from(vec![
-            head("Search"),
-            Span::raw(format!(
-                "{} {}  expanded {}  open {}",
-                if app.search.is_dijkstra() {
-                    "Dijkstra"
-                } else {
-                    "A*"
-                },
-                state,
-                st.expanded,
-                app.search.open_len()
-            )),
-        ]));
-        if app.steps > 0 && !app.search.is_done() {
-            let e = app.search.last_expansion();
-            let t = if e.state == skyroute_core::search::START {
-                skyroute_core::rules::Terms::default()
-            } else {
-                app.rules.terms(&app.search.route_to(e.state).cells)
-            };
-            let (c, r) = app.scenario.grid.col_row(e.cell);
-            lines.push(Line::from(vec![
-                head("Node"),
-                Span::raw(format!(
-                    "({c},{r}) F {:.2} = G {:.2} + H {:.2} + A {:.2} + D {:.2}",
-                    e.g + e.h,
-                    t.distance_nmi,
-                    e.h,
-                    t.turn_cost,
-                    t.deviation_cost
-                )),
-            ]));
-        }
+        search_lines(app, &mut lines);
         if app.mode == Mode::Inspect {
             inspector_lines(app, &mut lines);
         }
-        // The flight.
         if let Some(p) = app.playback.as_ref() {
-            let now = p.sim.now();
-            let (pos, _) = p.sim.position_at(now);
-            let (_, traffic) = p.sim.forecast();
-            let cur = traffic
-                .iter()
-                .filter_map(|x| x.position_at(now).map(|q| (q - pos).norm()))
-                .fold(f64::INFINITY, f64::min);
-            let f = p.sim.flight();
-            lines.push(Line::from(vec![
-                head("Flight"),
-                Span::raw(format!(
-                    "t {} / {}  x{}  {}",
-                    mmss(now),
-                    mmss(p.sim.arrival_s()),
-                    p.speed,
-                    if p.playing { "playing" } else { "paused" }
-                )),
-            ]));
-            lines.push(Line::from(vec![
-                head(""),
-                Span::raw(format!(
-                    "sep now {}  min {}",
-                    if cur.is_finite() {
-                        format!("{cur:.1} nmi")
-                    } else {
-                        "-".into()
-                    },
-                    f.min_separation.as_ref().map_or("-".into(), |m| format!(
-                        "{:.2} nmi ({})",
-                        m.distance_nmi, m.callsign
-                    ))
-                )),
-            ]));
+            flight_lines(p, &mut lines);
         }
         // Events.
         if !app.events.is_empty() {
@@ -152,4 +71,93 @@ impl Widget for Panel<'_> {
             .wrap(Wrap { trim: false })
             .render(area, buf);
     }
+}
+
+/// The search: the algorithm, how far it got, and the state it expands.
+fn search_lines(app: &App, lines: &mut Vec<Line<'_>>) {
+    let st = app.search.stats();
+    let state = if app.search.is_done() {
+        if app.search.route().is_some() {
+            "done: found"
+        } else {
+            "done: no route"
+        }
+    } else if app.animating {
+        "running"
+    } else if app.steps == 0 {
+        "ready"
+    } else {
+        "paused"
+    };
+    lines.push(Line::from(vec![
+        head("Search"),
+        Span::raw(format!(
+            "{} {}  expanded {}  open {}",
+            if app.search.is_dijkstra() {
+                "Dijkstra"
+            } else {
+                "A*"
+            },
+            state,
+            st.expanded,
+            app.search.open_len()
+        )),
+    ]));
+    if app.steps > 0 && !app.search.is_done() {
+        let e = app.search.last_expansion();
+        let t = if e.state == skyroute_core::search::START {
+            skyroute_core::rules::Terms::default()
+        } else {
+            app.rules.terms(&app.search.route_to(e.state).cells)
+        };
+        let (c, r) = app.scenario.grid.col_row(e.cell);
+        lines.push(Line::from(vec![
+            head("Node"),
+            Span::raw(format!(
+                "({c},{r}) F {:.2} = G {:.2} + H {:.2} + A {:.2} + D {:.2}",
+                e.g + e.h,
+                t.distance_nmi,
+                e.h,
+                t.turn_cost,
+                t.deviation_cost
+            )),
+        ]));
+    }
+}
+
+/// The flight: its clock, its speed, and the separation now and at least.
+fn flight_lines(p: &Playback, lines: &mut Vec<Line<'_>>) {
+    let now = p.sim.now();
+    let (pos, _) = p.sim.position_at(now);
+    let (_, traffic) = p.sim.forecast();
+    let cur = traffic
+        .iter()
+        .filter_map(|x| x.position_at(now).map(|q| (q - pos).norm()))
+        .fold(f64::INFINITY, f64::min);
+    let f = p.sim.flight();
+    lines.push(Line::from(vec![
+        head("Flight"),
+        Span::raw(format!(
+            "t {} / {}  x{}  {}",
+            mmss(now),
+            mmss(p.sim.arrival_s()),
+            p.speed,
+            if p.playing { "playing" } else { "paused" }
+        )),
+    ]));
+    lines.push(Line::from(vec![
+        head(""),
+        Span::raw(format!(
+            "sep now {}  min {}",
+            if cur.is_finite() {
+                format!("{cur:.1} nmi")
+            } else {
+                "-".into()
+            },
+            f.min_separation.as_ref().map_or("-".into(), |m| format!(
+                "{:.2} nmi ({})",
+                m.distance_nmi, m.callsign
+            ))
+        )),
+    ]));
 }
