@@ -487,6 +487,11 @@ fn reloading_a_bad_file_keeps_the_scenario_and_says_why() {
     let s = Scenario::load(&file).unwrap();
     let mut a = App::new(s.clone(), Some(file.clone())).unwrap();
     std::fs::write(&file, text.replace("speed_kt = 450.0", "speed_kt = -1.0")).unwrap();
+    // `update` does no I/O: it asks for the file to be read.
+    assert_eq!(
+        update(&mut a, Action::Reload),
+        Some(Effect::Reload(file.clone()))
+    );
     let _ = dispatch(&mut a, Action::Reload);
     assert_eq!(*a.scenario(), s);
     let m = a.message().unwrap().to_string();
@@ -661,6 +666,18 @@ fn every_action_has_a_described_key_and_shows_in_help() {
             Some(Action::Quit)
         );
     }
+}
+
+#[test]
+fn quitting_is_an_effect_and_replay_stops_there() {
+    let mut a = app("case1.toml");
+    assert_eq!(update(&mut a, Action::Quit), Some(Effect::Quit));
+    assert!(dispatch(&mut a, Action::Quit).is_break());
+    // The keys after the one that quits are not sent.
+    keys(&mut a, "qa");
+    assert_eq!(a.scenario().limits.amax_deg, 45.0);
+    keys(&mut a, "a");
+    assert_eq!(a.scenario().limits.amax_deg, 40.0);
 }
 
 #[test]

@@ -97,7 +97,7 @@ pub struct App {
     pub(in crate::ui) steps: u64,
     /// What the search has rejected where, for the inspector. A replan
     /// outside the inspector runs the search without noting (the cheaper
-    /// way); the inspector then notes it again ([`App::ensure_notes`]).
+    /// way); the inspector then notes it again (`ensure_notes`).
     pub(in crate::ui) notes: Vec<CellNote>,
     /// Whether `notes` are those of the search as far as it has run.
     pub(in crate::ui) notes_current: bool,

@@ -1,7 +1,8 @@
 //! How each map layer looks: a glyph of its own (so the view reads without
 //! colour, and text snapshots mean something), an ASCII glyph for terminals
 //! without Unicode, and a colour that degrades from true colour to 256 and
-//! 16 colours, or to none under NO_COLOR.
+//! 16 colours, or to none under NO_COLOR; and the [`Look`], those drawing
+//! options that come from the terminal.
 
 use ratatui::style::{Color, Modifier, Style};
 
