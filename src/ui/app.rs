@@ -125,119 +125,6 @@ pub struct App {
     pub(in crate::ui) viewport: (u16, u16),
 }
 
-impl Playback {
-    /// The simulator flying the route.
-    pub fn sim(&self) -> &Simulator {
-        &self.sim
-    }
-
-    /// The route flown before the latest replan in flight, if one changed it.
-    pub fn ghost(&self) -> Option<&[CellId]> {
-        self.ghost.as_deref()
-    }
-}
-
-/// Reading the state, and the few settings the command line and the tests
-/// make.
-impl App {
-    pub fn scenario(&self) -> &Scenario {
-        &self.scenario
-    }
-
-    /// The rules compiled from the scenario as it is.
-    pub fn rules(&self) -> &Rules {
-        &self.rules
-    }
-
-    pub fn mode(&self) -> Mode {
-        self.mode
-    }
-
-    /// The stepping search, as far as it has run.
-    pub fn search(&self) -> &Search {
-        &self.search
-    }
-
-    /// Expansions made by the stepping search so far.
-    pub fn steps(&self) -> u64 {
-        self.steps
-    }
-
-    /// What the search rejected where, one note per grid cell.
-    pub fn notes(&self) -> &[CellNote] {
-        &self.notes
-    }
-
-    /// Whether the notes are those of the search as far as it has run (a
-    /// replan outside the inspector does not note).
-    pub fn notes_current(&self) -> bool {
-        self.notes_current
-    }
-
-    /// The latest finished plan.
-    pub fn plan(&self) -> &PlanView {
-        &self.plan
-    }
-
-    /// The plan before the latest one.
-    pub fn ghost(&self) -> Option<&PlanView> {
-        self.ghost.as_ref()
-    }
-
-    /// The flight, once it has been started.
-    pub fn playback(&self) -> Option<&Playback> {
-        self.playback.as_ref()
-    }
-
-    /// The inspector's cursor: grid column and row.
-    pub fn cursor(&self) -> (u32, u32) {
-        self.cursor
-    }
-
-    pub fn view(&self) -> View {
-        self.view
-    }
-
-    /// The event log, newest last.
-    pub fn events(&self) -> &[String] {
-        &self.events
-    }
-
-    /// The status line's message, if the last action left one.
-    pub fn message(&self) -> Option<&str> {
-        self.message.as_deref()
-    }
-
-    /// Where `w` saves.
-    pub fn save_path(&self) -> &Path {
-        &self.save_path
-    }
-
-    pub fn set_save_path(&mut self, path: PathBuf) {
-        self.save_path = path;
-    }
-
-    /// The seed of the random scenario shown; `R` goes on to the next.
-    pub fn set_seed(&mut self, seed: u64) {
-        self.seed = seed;
-    }
-
-    /// Whether the panel shows wall-clock timings (frames that must not
-    /// depend on the machine hide them).
-    pub fn set_show_timings(&mut self, show: bool) {
-        self.show_timings = show;
-    }
-
-    /// Empties the notes without marking them stale, so that the first use
-    /// of the inspector indexes past their end and panics: how the e2e test
-    /// checks that a panic inside the UI gives the terminal back. Nothing
-    /// else has a use for it.
-    #[doc(hidden)]
-    pub fn forget_notes(&mut self) {
-        self.notes.clear();
-    }
-}
-
 /// Expansions per frame when the search is animated.
 pub const ANIMATION_STEPS: u64 = 25;
 
@@ -433,5 +320,118 @@ fn empty_plan() -> PlanView {
             elapsed: Duration::ZERO,
         },
         relax: None,
+    }
+}
+
+impl Playback {
+    /// The simulator flying the route.
+    pub fn sim(&self) -> &Simulator {
+        &self.sim
+    }
+
+    /// The route flown before the latest replan in flight, if one changed it.
+    pub fn ghost(&self) -> Option<&[CellId]> {
+        self.ghost.as_deref()
+    }
+}
+
+/// Reading the state, and the few settings the command line and the tests
+/// make.
+impl App {
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The rules compiled from the scenario as it is.
+    pub fn rules(&self) -> &Rules {
+        &self.rules
+    }
+
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The stepping search, as far as it has run.
+    pub fn search(&self) -> &Search {
+        &self.search
+    }
+
+    /// Expansions made by the stepping search so far.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// What the search rejected where, one note per grid cell.
+    pub fn notes(&self) -> &[CellNote] {
+        &self.notes
+    }
+
+    /// Whether the notes are those of the search as far as it has run (a
+    /// replan outside the inspector does not note).
+    pub fn notes_current(&self) -> bool {
+        self.notes_current
+    }
+
+    /// The latest finished plan.
+    pub fn plan(&self) -> &PlanView {
+        &self.plan
+    }
+
+    /// The plan before the latest one.
+    pub fn ghost(&self) -> Option<&PlanView> {
+        self.ghost.as_ref()
+    }
+
+    /// The flight, once it has been started.
+    pub fn playback(&self) -> Option<&Playback> {
+        self.playback.as_ref()
+    }
+
+    /// The inspector's cursor: grid column and row.
+    pub fn cursor(&self) -> (u32, u32) {
+        self.cursor
+    }
+
+    pub fn view(&self) -> View {
+        self.view
+    }
+
+    /// The event log, newest last.
+    pub fn events(&self) -> &[String] {
+        &self.events
+    }
+
+    /// The status line's message, if the last action left one.
+    pub fn message(&self) -> Option<&str> {
+        self.message.as_deref()
+    }
+
+    /// Where `w` saves.
+    pub fn save_path(&self) -> &Path {
+        &self.save_path
+    }
+
+    pub fn set_save_path(&mut self, path: PathBuf) {
+        self.save_path = path;
+    }
+
+    /// The seed of the random scenario shown; `R` goes on to the next.
+    pub fn set_seed(&mut self, seed: u64) {
+        self.seed = seed;
+    }
+
+    /// Whether the panel shows wall-clock timings (frames that must not
+    /// depend on the machine hide them).
+    pub fn set_show_timings(&mut self, show: bool) {
+        self.show_timings = show;
+    }
+
+    /// Empties the notes without marking them stale, so that the first use
+    /// of the inspector indexes past their end and panics: how the e2e test
+    /// checks that a panic inside the UI gives the terminal back. Nothing
+    /// else has a use for it.
+    #[doc(hidden)]
+    pub fn forget_notes(&mut self) {
+        self.notes.clear();
     }
 }
