@@ -396,7 +396,7 @@ fn crowded() -> Scenario {
 }
 
 fn traffic_all(c: &mut Criterion) {
-    use skyroute::ui::app::{Action, App, update};
+    use skyroute::ui::{Action, app::App, update};
     let case1 = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).unwrap();
     for (name, s) in [("traffic/case1", case1), ("traffic/20-aircraft", crowded())] {
         let rules = Rules::for_scenario(&s);
@@ -424,7 +424,7 @@ fn traffic_all(c: &mut Criterion) {
         let mut press = || {
             update(&mut app, Action::Amax(if up { 5.0 } else { -5.0 }));
             up = !up;
-            app.search.stats().expanded
+            app.search().stats().expanded
         };
         let exp = press() + press();
         let t = median(21, || {
@@ -442,8 +442,8 @@ fn render_all(c: &mut Criterion) {
     use ratatui::{Terminal, backend::TestBackend};
     use skyroute::ui::{
         app::App,
-        render::{Look, render},
-        theme::ColorMode,
+        render::render,
+        theme::{ColorMode, Look},
     };
     let s = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).unwrap();
     let app = App::new(s, None).unwrap();

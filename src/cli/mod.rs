@@ -6,6 +6,7 @@
 pub mod movingai;
 pub mod report;
 
+use crate::error::Error;
 use clap::{Parser, Subcommand, ValueEnum};
 use skyroute_core::plan::{plan, relaxations};
 use skyroute_core::random::{RandomSpec, random_scenario};
@@ -135,6 +136,15 @@ fn usage_error(msg: String) -> ExitCode {
     ExitCode::from(2)
 }
 
+/// Prints an error of the UI; bad input exits 2, a terminal that fails 1.
+fn ui_error(e: Error) -> ExitCode {
+    eprintln!("skyroute: {e}");
+    match e {
+        Error::Keys { .. } | Error::Setup(_) => ExitCode::from(2),
+        Error::Terminal(_) => ExitCode::from(1),
+    }
+}
+
 /// Loads a scenario file (TOML, or a Moving AI map), printing the error.
 fn load(file: &Path) -> Result<Scenario, ExitCode> {
     skyroute_core::load::open(file).map_err(|e| {
@@ -219,21 +229,21 @@ fn tui_scenario(args: &TuiArgs) -> Result<(Scenario, Option<PathBuf>), ExitCode>
 }
 
 fn run_tui(args: TuiArgs) -> ExitCode {
-    use crate::ui::{app::App, render::Look, theme::ColorMode};
+    use crate::ui::{app::App, theme::ColorMode, theme::Look};
     let (scenario, source) = match tui_scenario(&args) {
         Ok(x) => x,
         Err(code) => return code,
     };
     let mut app = match App::new(scenario, source) {
         Ok(a) => a,
-        Err(e) => return usage_error(e),
+        Err(e) => return ui_error(e),
     };
     if let Some(p) = args.save {
-        app.save_path = p;
+        app.set_save_path(p);
     }
     if let Some(seed) = args.random {
         // R goes on to the next seed from here.
-        app.seed = seed;
+        app.set_seed(seed);
     }
     let look = Look {
         ascii: args.ascii,
@@ -241,10 +251,7 @@ fn run_tui(args: TuiArgs) -> ExitCode {
     };
     match crate::ui::run(app, look) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("skyroute: terminal: {e}");
-            ExitCode::from(1)
-        }
+        Err(e) => ui_error(e),
     }
 }
 
@@ -262,14 +269,14 @@ pub fn run(cli: Cli) -> ExitCode {
             keys,
             ascii,
         } => {
-            use crate::ui::{app::App, keymap::parse_keys, render::Look, theme::ColorMode};
+            use crate::ui::{app::App, keymap::parse_keys, theme::ColorMode, theme::Look};
             let (w, h) = match parse_size(&size) {
                 Ok(x) => x,
                 Err(e) => return usage_error(e),
             };
             let keys = match parse_keys(&keys) {
                 Ok(k) => k,
-                Err(e) => return usage_error(e),
+                Err(e) => return ui_error(e),
             };
             let s = match load(&file) {
                 Ok(s) => s,
@@ -277,7 +284,7 @@ pub fn run(cli: Cli) -> ExitCode {
             };
             let app = match App::new(s, Some(file)) {
                 Ok(a) => a,
-                Err(e) => return usage_error(e),
+                Err(e) => return ui_error(e),
             };
             let look = Look {
                 ascii,

@@ -3,7 +3,9 @@
 //! footer are generated from this table, and a test checks that no two rows
 //! of one mode share a key.
 
-use super::app::{Action, Mode};
+use super::action::{Action, Dir};
+use super::app::Mode;
+use crate::error::Error;
 use ratatui::crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 /// A key: a code and whether Ctrl is held (Shift is in the character).
@@ -32,7 +34,7 @@ const fn ctrl(c: char) -> Key {
 }
 
 /// One row of the table.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Binding {
     pub keys: &'static [Key],
     /// How the keys are written in the help and footer.
@@ -68,8 +70,6 @@ const NORMAL: &[Mode] = &[Mode::Normal];
 const INSPECT: &[Mode] = &[Mode::Inspect];
 const HELP: &[Mode] = &[Mode::Help];
 const ALL: &[Mode] = &[Mode::Normal, Mode::Inspect, Mode::Help];
-
-use super::app::Dir;
 
 /// Every key binding: keys, label, modes, action, description, footer hint.
 #[rustfmt::skip]
@@ -127,11 +127,11 @@ pub fn lookup(mode: Mode, key: Key) -> Option<Action> {
     BINDINGS
         .iter()
         .find(|b| b.modes.contains(&mode) && b.keys.contains(&key))
-        .map(|b| b.action)
+        .map(|b| b.action.clone())
 }
 
 /// The key of a crossterm key event.
-pub fn key_of(e: &KeyEvent) -> Key {
+pub(in crate::ui) fn key_of(e: &KeyEvent) -> Key {
     let ctrl = e.modifiers.contains(KeyModifiers::CONTROL);
     let code = match e.code {
         // Some terminals send Shift+letter as a lowercase char with SHIFT.
@@ -146,7 +146,7 @@ pub fn key_of(e: &KeyEvent) -> Key {
 /// The keys written as `--keys` takes them: characters stand for
 /// themselves, and `<Enter>`, `<Esc>`, `<Space>`, `<Left>`, `<Right>`,
 /// `<Up>`, `<Down>`, `<Tab>` and `<C-c>` for those keys.
-pub fn parse_keys(s: &str) -> Result<Vec<Key>, String> {
+pub fn parse_keys(s: &str) -> Result<Vec<Key>, Error> {
     let mut out = Vec::new();
     let mut rest = s;
     while let Some(c) = rest.chars().next() {
@@ -167,7 +167,11 @@ pub fn parse_keys(s: &str) -> Result<Vec<Key>, String> {
                 "lt" => ch('<'),
                 "gt" => ch('>'),
                 "c-c" => ctrl('c'),
-                _ => return Err(format!("unknown key name `<{name}>` in --keys")),
+                _ => {
+                    return Err(Error::Keys {
+                        name: name.to_string(),
+                    });
+                }
             };
             out.push(key);
             rest = &rest[end + 1..];
