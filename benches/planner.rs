@@ -1,7 +1,7 @@
 //! Benchmarks: skyroute's planner side by side with the `pathfinding`
 //! crate's `astar` on the same problems, in the same run.
 //!
-//! - `movingai/*`: the Moving AI maps in `../shared/movingai/` (8 moves, no
+//! - `movingai/*`: the Moving AI maps in `tests/data/movingai/` (8 moves, no
 //!   corner cutting), a fixed sample of each map's queries. The peer gets
 //!   its best setup: `usize` cell ids, fixed-point `u64` costs (1e6 per
 //!   cell), the octile heuristic (rounded down, so still admissible), and
@@ -36,9 +36,9 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-fn shared(name: &str) -> PathBuf {
+fn movingai_data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/movingai")
+        .join("tests/data/movingai")
         .join(name)
 }
 
@@ -160,8 +160,8 @@ impl MaiGrid {
 }
 
 fn movingai_bench(c: &mut Criterion, map: &str, every: usize) {
-    let scenario = movingai::load_map(&shared(&format!("{map}.map"))).expect("map");
-    let queries: Vec<Query> = movingai::load_scen(&shared(&format!("{map}.map.scen")))
+    let scenario = movingai::load_map(&movingai_data(&format!("{map}.map"))).expect("map");
+    let queries: Vec<Query> = movingai::load_scen(&movingai_data(&format!("{map}.map.scen")))
         .expect("scen")
         .into_iter()
         .step_by(every)

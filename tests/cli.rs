@@ -10,6 +10,11 @@ fn skyroute(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// A file of the vendored Moving AI data, `tests/data/movingai/`.
+fn movingai(name: &str) -> String {
+    format!("{}/tests/data/movingai/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
 fn json(out: &Output) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).expect("valid JSON on stdout")
 }
@@ -221,10 +226,8 @@ fn random_is_reproducible_and_plannable() {
 
 #[test]
 fn movingai_takes_map_and_scenario_as_the_issue_writes_them() {
-    let (map, scen) = (
-        "../shared/movingai/arena.map",
-        "../shared/movingai/arena.map.scen",
-    );
+    let (map, scen) = (movingai("arena.map"), movingai("arena.map.scen"));
+    let (map, scen) = (map.as_str(), scen.as_str());
     for args in [
         vec!["movingai", map, scen],
         vec!["movingai", scen],
@@ -246,7 +249,8 @@ fn movingai_takes_map_and_scenario_as_the_issue_writes_them() {
 
 #[test]
 fn movingai_searches_by_jump_points_where_they_pay_unless_told() {
-    let map = "../shared/movingai/random512-25-0.map";
+    let map = movingai("random512-25-0.map");
+    let map = map.as_str();
     for (flag, algo) in [
         (None, "(A*)"),
         (Some("--jump-points"), "(A* by jump points)"),
@@ -271,13 +275,8 @@ fn movingai_searches_by_jump_points_where_they_pay_unless_told() {
 
 #[test]
 fn movingai_refuses_two_maps_and_names_a_missing_file() {
-    let out = skyroute(&[
-        "movingai",
-        "../shared/movingai/arena.map",
-        "../shared/movingai/arena.map.scen",
-        "--map",
-        "../shared/movingai/arena.map",
-    ]);
+    let (map, scen) = (movingai("arena.map"), movingai("arena.map.scen"));
+    let out = skyroute(&["movingai", &map, &scen, "--map", &map]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("a map twice"));
     let out = skyroute(&["movingai", "no/such.map", "no/such.map.scen"]);

@@ -8,10 +8,10 @@ use skyroute_core::search::JumpPoints;
 use std::path::{Path, PathBuf};
 
 fn data() -> PathBuf {
-    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/movingai");
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/movingai");
     assert!(
         d.join("arena.map").is_file(),
-        "the Moving AI data is missing: expected it in {}",
+        "the vendored Moving AI data is missing: expected it in {}",
         d.display()
     );
     d
