@@ -1,6 +1,12 @@
 //! Once its buffers exist, a search allocates nothing per query: the state
 //! array, the open list and the expansion record are reused by `reset`.
 //! A counting allocator watches a second run of the same queries.
+//!
+//! Its own test binary, not a module of `tests/it`: a `#[global_allocator]`
+//! serves the whole binary it is linked into, so in `it` every allocation
+//! of every other test (the property tests make millions) would go through
+//! this counter, and the planner would be tested there under an allocator
+//! that is not the one it ships with.
 
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::{CASE1_TOML, Scenario};

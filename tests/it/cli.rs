@@ -10,9 +10,12 @@ fn skyroute(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
-/// A file of the vendored Moving AI data, `tests/data/movingai/`.
+/// A file of the vendored Moving AI data, as an argument.
 fn movingai(name: &str) -> String {
-    format!("{}/tests/data/movingai/{name}", env!("CARGO_MANIFEST_DIR"))
+    crate::support::movingai_data()
+        .join(name)
+        .display()
+        .to_string()
 }
 
 fn json(out: &Output) -> serde_json::Value {

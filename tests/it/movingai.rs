@@ -8,7 +8,7 @@ use skyroute_core::search::JumpPoints;
 use std::path::{Path, PathBuf};
 
 fn data() -> PathBuf {
-    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/movingai");
+    let d = crate::support::movingai_data();
     assert!(
         d.join("arena.map").is_file(),
         "the vendored Moving AI data is missing: expected it in {}",

@@ -1,5 +1,5 @@
 //! Property tests of the planner against an independent rule checker and
-//! brute-force reference searches (see `tests/support`).
+//! brute-force reference searches (see `support`).
 //!
 //! - Every route the planner returns passes the checker, and the checker's
 //!   own cost equals the planner's terms (and the route's cost).
@@ -17,8 +17,9 @@
 //! so is one of the reference's (it flew exact move lengths, not the
 //! planner's, and put arrivals on a slot's edge in the slot before).
 
-mod support;
-
+use crate::support::brute::{Slots, bellman_ford, naive_dijkstra};
+use crate::support::checker::{Broken, Checker};
+use crate::support::scengen::{Spec, dynamic_spec, static_spec};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use skyroute_core::model::airspace::CellId;
@@ -26,9 +27,6 @@ use skyroute_core::plan::{Plan, plan};
 use skyroute_core::rules::{Rule, Rules};
 use skyroute_core::scenario::Scenario;
 use skyroute_core::search::{Outcome, Search, Step};
-use support::brute::{Slots, bellman_ford, naive_dijkstra};
-use support::checker::{Broken, Checker};
-use support::scengen::{Spec, dynamic_spec, static_spec};
 
 const COST_TOL: f64 = 1e-6;
 
@@ -584,7 +582,7 @@ proptest! {
         w in (-3.0..3.0f64, -3.0..3.0f64),
         dur in 0.0..4.0f64,
     ) {
-        use support::checker::{min_dist_linear, p};
+        use crate::support::checker::{min_dist_linear, p};
         let (r0, w) = (p(r0.0, r0.1), p(w.0, w.1));
         let exact = min_dist_linear(r0, w, dur);
         let n = 2000;
@@ -607,7 +605,7 @@ proptest! {
         a in (-4.0..4.0f64, -4.0..4.0f64),
         b in (-4.0..4.0f64, -4.0..4.0f64),
     ) {
-        use support::checker::{dist_point_seg, dist_seg_polygon, in_polygon, p};
+        use crate::support::checker::{dist_point_seg, dist_seg_polygon, in_polygon, p};
         let poly: Vec<_> = poly.into_iter().map(|q| p(q.0, q.1)).collect();
         let (a, b) = (p(a.0, a.1), p(b.0, b.1));
         let exact = dist_seg_polygon(&poly, a, b);
