@@ -2,6 +2,7 @@
 //! cell grids (the case where `Search::run` jumps), the same least cost,
 //! and a route of single, allowed moves.
 
+use crate::support::proptest_config;
 use proptest::prelude::*;
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
@@ -91,14 +92,10 @@ fn same_as_plain(
     Ok(())
 }
 
+// Gates drawn on blocked cells are rejected (`proptest_config` allows 20
+// rejects a case).
 proptest! {
-    // Gates drawn on blocked cells are rejected: allow many of them, so
-    // that PROPTEST_CASES can scale the run up.
-    #![proptest_config(ProptestConfig {
-        cases: 400,
-        max_global_rejects: 1 << 20,
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(proptest_config(400, 16384))]
     #[test]
     fn jumping_finds_the_plain_optimum(
         cols in 2u32..24,
@@ -110,7 +107,11 @@ proptest! {
     ) {
         same_as_plain(cols, rows, density, seed, s, g)?;
     }
+}
 
+// Larger grids, each case some 30 times the work of the small ones.
+proptest! {
+    #![proptest_config(proptest_config(400, 2048))]
     // Wider than a 64-cell word, so that jumps cross words.
     #[test]
     fn jumping_finds_the_plain_optimum_across_words(

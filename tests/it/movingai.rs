@@ -1,6 +1,9 @@
 //! The planner against the Moving AI Lab benchmarks: every query's length
-//! must be the optimal one the scenario file gives.
+//! must be the optimal one the scenario file gives. The full tier runs
+//! every query; the default one every query of the small maps and every
+//! 10th of the big ones ([`big_map_every`]).
 
+use crate::support::{big_map_every, full_tier};
 use skyroute_core::movingai::{
     self, Query, RunOptions, Runner, ScenRun, load_map, load_scen, run_queries, run_scen,
 };
@@ -89,16 +92,24 @@ fn random512_every_query_is_optimal() {
     assert_eq!(run.summary.queries, 100);
 }
 
-#[test]
-fn maze512_every_query_is_optimal() {
-    let run = check("maze512-4-0", false, |_, _| true);
-    assert_eq!(run.summary.queries, 10510);
+/// The queries of a big map the tier runs are optimal: all `total` of
+/// them, or every [`big_map_every`]th.
+fn check_big_map(name: &str, total: usize) {
+    let every = big_map_every();
+    let run = check(name, false, |i, _| i % every == 0);
+    assert_eq!(run.summary.queries, total.div_ceil(every), "{name}");
+    let listed = load_scen(&data().join(format!("{name}.map.scen"))).unwrap();
+    assert_eq!(listed.len(), total, "{name}: queries in the file");
 }
 
 #[test]
-fn brc202d_every_query_is_optimal() {
-    let run = check("brc202d", false, |_, _| true);
-    assert_eq!(run.summary.queries, 2550);
+fn maze512_queries_are_optimal() {
+    check_big_map("maze512-4-0", 10510);
+}
+
+#[test]
+fn brc202d_queries_are_optimal() {
+    check_big_map("brc202d", 2550);
 }
 
 #[test]
@@ -132,11 +143,12 @@ fn plans_jump_on_every_map_but_the_cluttered_one() {
 
 /// The plain search, state by state, where plans would jump: samples of
 /// the three maps of the 512 x 512 class (brc202d is 530 x 481), the
-/// longest queries of maze512 among them.
+/// longest queries of maze512 among them; larger samples in the full tier.
 #[test]
 fn plain_search_samples_are_optimal() {
-    check_with("random512-25-0", false, false, |i, _| i % 10 == 0);
-    check_with("brc202d", false, false, |i, _| i % 50 == 0);
+    let (random, brc) = if full_tier() { (1, 10) } else { (10, 50) };
+    check_with("random512-25-0", false, false, |i, _| i % random == 0);
+    check_with("brc202d", false, false, |i, _| i % brc == 0);
     let queries = load_scen(&data().join("maze512-4-0.map.scen")).unwrap();
     let last = queries.iter().map(|q| q.bucket).max().unwrap();
     let run = check_with("maze512-4-0", false, false, |_, q| q.bucket == last);

@@ -19,6 +19,7 @@
 
 use crate::support::brute::{Slots, bellman_ford, naive_dijkstra};
 use crate::support::checker::{Broken, Checker};
+use crate::support::proptest_config;
 use crate::support::scengen::{Spec, dynamic_spec, static_spec};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
@@ -105,22 +106,8 @@ fn cells_of(p: &Plan) -> Option<&[CellId]> {
     p.route.as_ref().map(|r| r.cells.as_slice())
 }
 
-/// `cases` per property, unless `PROPTEST_CASES` asks for another number
-/// (for a longer hunt).
-fn config(cases: u32) -> ProptestConfig {
-    let cases = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(cases);
-    ProptestConfig {
-        cases,
-        max_global_rejects: 20 * cases,
-        ..ProptestConfig::default()
-    }
-}
-
 proptest! {
-    #![proptest_config(config(256))]
+    #![proptest_config(proptest_config(256, 8192))]
 
     /// Static scenarios: every route found (A* and Dijkstra mode) passes
     /// the checker with the same cost figures.
@@ -155,7 +142,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(config(160))]
+    #![proptest_config(proptest_config(160, 8192))]
 
     /// Dynamic scenarios: every route found passes the checker (continuous
     /// separation, weather where it is when flown) with the same figures.
@@ -269,7 +256,7 @@ fn assert_move_verdicts(s: &Scenario, text: &str) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(config(96))]
+    #![proptest_config(proptest_config(96, 4096))]
 
     /// Every move the planner considers, in static and dynamic scenarios, is
     /// judged the same way by the checker (which rule, or none).
@@ -573,7 +560,7 @@ fn planner_checks_a_one_point_track() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(proptest_config(256, 8192))]
 
     /// The checker's closed-form closest approach agrees with dense sampling.
     #[test]

@@ -6,6 +6,7 @@
 //! holds a marker, the column where the marker starts), so that the tests
 //! follow the text when it is edited.
 
+use crate::support::proptest_config;
 use proptest::prelude::*;
 use skyroute_core::scenario::{CASE1_TOML, LoadError, Scenario};
 
@@ -1095,6 +1096,7 @@ fn apply(bytes: &mut Vec<u8>, m: &Mutation) {
 }
 
 proptest! {
+    #![proptest_config(proptest_config(256, 16384))]
     #[test]
     fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..512)) {
         load_anything(&bytes)?;

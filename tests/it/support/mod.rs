@@ -1,5 +1,7 @@
-//! Test support: where the vendored data is ([`movingai_data`]); and, for
-//! the property tests, an independent rule checker ([`checker`]),
+//! Test support: the tier the tests run in ([`full_tier`], [`proptest_config`],
+//! [`big_map_every`]; see `main.rs`), where the vendored data is
+//! ([`movingai_data`]); and, for the property tests, an independent rule
+//! checker ([`checker`]),
 //! brute-force reference searches built on it ([`brute`]), and random
 //! scenario generators ([`scengen`]).
 //!
@@ -12,7 +14,38 @@ pub mod brute;
 pub mod checker;
 pub mod scengen;
 
+use proptest::test_runner::Config as ProptestConfig;
 use std::path::PathBuf;
+
+/// Whether the full tier runs: `SKYROUTE_FULL_TESTS=1` (the only place that
+/// reads it).
+pub fn full_tier() -> bool {
+    std::env::var("SKYROUTE_FULL_TESTS").is_ok_and(|v| v == "1")
+}
+
+/// A property's cases: `default` in the default tier, `full` in the full
+/// one, unless `PROPTEST_CASES` asks for another number (for a longer
+/// hunt, or a shorter one). Generators that reject draws may reject 20 per
+/// case.
+pub fn proptest_config(default: u32, full: u32) -> ProptestConfig {
+    let cases = std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(if full_tier() { full } else { default });
+    ProptestConfig {
+        cases,
+        max_global_rejects: 20 * cases,
+        ..ProptestConfig::default()
+    }
+}
+
+/// Which Moving AI queries of the big maps (maze512-4-0, brc202d) a test
+/// runs: query `i` when `i % big_map_every() == 0`: every one in the full
+/// tier, every 10th in the default one (the scenario files list queries by
+/// length bucket, so a tenth still covers every length).
+pub fn big_map_every() -> usize {
+    if full_tier() { 1 } else { 10 }
+}
 
 /// The Moving AI maps and scenarios vendored in `tests/data/movingai/`
 /// (see its README).
