@@ -1,11 +1,10 @@
-//! Test support: the tier the tests run in ([`full_tier`], [`proptest_config`],
-//! [`big_map_every`]; see `main.rs`), where the vendored data is
-//! ([`movingai_data`]); and, for the property tests, an independent rule
-//! checker ([`checker`]),
-//! brute-force reference searches built on it ([`brute`]), and random
-//! scenario generators ([`scengen`]).
+//! Test support: the tier the tests run in ([`full_tier`],
+//! [`proptest_config`], [`big_map_every`]; see `main.rs`) and where the
+//! vendored data is ([`movingai_data`]); for the property tests, an
+//! independent rule checker ([`checker`]), brute-force reference searches
+//! built on it ([`brute`]), and random scenario generators ([`scengen`]).
 //!
-//! None of this calls `skyroute_core::rules`, `skyroute_core::model::geometry`,
+//! None of the last three calls `skyroute_core::rules`, `skyroute_core::model::geometry`,
 //! `skyroute_core::model::moves` or `skyroute_core::search`: it reads the scenario's data
 //! types, uses `Grid::centre` / `Grid::cell_at` for cell centres and
 //! snapping, and re-implements every rule from the written contract.
