@@ -707,7 +707,7 @@ fn the_readme_lists_every_key() {
 
 #[test]
 fn a_large_map_zoomed_out_shows_its_density_and_pans() {
-    let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/movingai/random512-25-0.map");
+    let map = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/movingai/random512-25-0.map");
     let s = skyroute_core::movingai::load_map(&map).unwrap();
     let mut a = App::new(s, None).unwrap();
     a.set_show_timings(false);

@@ -1,5 +1,5 @@
 //! Property tests of the planner against an independent rule checker and
-//! brute-force reference searches (see `tests/support`).
+//! brute-force reference searches (see `support`).
 //!
 //! - Every route the planner returns passes the checker, and the checker's
 //!   own cost equals the planner's terms (and the route's cost).
@@ -17,8 +17,10 @@
 //! so is one of the reference's (it flew exact move lengths, not the
 //! planner's, and put arrivals on a slot's edge in the slot before).
 
-mod support;
-
+use crate::support::brute::{Slots, bellman_ford, naive_dijkstra};
+use crate::support::checker::{Broken, Checker};
+use crate::support::proptest_config;
+use crate::support::scengen::{Spec, dynamic_spec, static_spec};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use skyroute_core::model::airspace::CellId;
@@ -26,9 +28,6 @@ use skyroute_core::plan::{Plan, plan};
 use skyroute_core::rules::{Rule, Rules};
 use skyroute_core::scenario::Scenario;
 use skyroute_core::search::{Outcome, Search, Step};
-use support::brute::{Slots, bellman_ford, naive_dijkstra};
-use support::checker::{Broken, Checker};
-use support::scengen::{Spec, dynamic_spec, static_spec};
 
 const COST_TOL: f64 = 1e-6;
 
@@ -107,22 +106,8 @@ fn cells_of(p: &Plan) -> Option<&[CellId]> {
     p.route.as_ref().map(|r| r.cells.as_slice())
 }
 
-/// `cases` per property, unless `PROPTEST_CASES` asks for another number
-/// (for a longer hunt).
-fn config(cases: u32) -> ProptestConfig {
-    let cases = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(cases);
-    ProptestConfig {
-        cases,
-        max_global_rejects: 20 * cases,
-        ..ProptestConfig::default()
-    }
-}
-
 proptest! {
-    #![proptest_config(config(256))]
+    #![proptest_config(proptest_config(256, 8192))]
 
     /// Static scenarios: every route found (A* and Dijkstra mode) passes
     /// the checker with the same cost figures.
@@ -157,7 +142,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(config(160))]
+    #![proptest_config(proptest_config(160, 8192))]
 
     /// Dynamic scenarios: every route found passes the checker (continuous
     /// separation, weather where it is when flown) with the same figures.
@@ -271,7 +256,7 @@ fn assert_move_verdicts(s: &Scenario, text: &str) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(config(96))]
+    #![proptest_config(proptest_config(96, 4096))]
 
     /// Every move the planner considers, in static and dynamic scenarios, is
     /// judged the same way by the checker (which rule, or none).
@@ -575,7 +560,7 @@ fn planner_checks_a_one_point_track() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    #![proptest_config(proptest_config(256, 8192))]
 
     /// The checker's closed-form closest approach agrees with dense sampling.
     #[test]
@@ -584,7 +569,7 @@ proptest! {
         w in (-3.0..3.0f64, -3.0..3.0f64),
         dur in 0.0..4.0f64,
     ) {
-        use support::checker::{min_dist_linear, p};
+        use crate::support::checker::{min_dist_linear, p};
         let (r0, w) = (p(r0.0, r0.1), p(w.0, w.1));
         let exact = min_dist_linear(r0, w, dur);
         let n = 2000;
@@ -607,7 +592,7 @@ proptest! {
         a in (-4.0..4.0f64, -4.0..4.0f64),
         b in (-4.0..4.0f64, -4.0..4.0f64),
     ) {
-        use support::checker::{dist_point_seg, dist_seg_polygon, in_polygon, p};
+        use crate::support::checker::{dist_point_seg, dist_seg_polygon, in_polygon, p};
         let poly: Vec<_> = poly.into_iter().map(|q| p(q.0, q.1)).collect();
         let (a, b) = (p(a.0, a.1), p(b.0, b.1));
         let exact = dist_seg_polygon(&poly, a, b);
