@@ -17,14 +17,16 @@
 //! `PROPTEST_CASES=n` sets every property's cases in either tier. No test
 //! times anything: speed is for `benches/`.
 //!
-//! Beside this crate stay their own binaries: `tests/alloc.rs` (it installs
-//! a counting global allocator), `tests/ui.rs` and `tests/e2e_tmux.rs`.
+//! Beside this crate stays one binary of its own: `tests/alloc.rs` (it
+//! installs a counting global allocator, which would serve every test here).
 
 mod cases;
 mod cli;
+mod e2e_tmux;
 mod jump;
 mod movingai;
 mod properties;
 mod reuse;
 mod scenario_errors;
 mod support;
+mod ui;

@@ -192,7 +192,7 @@ fn a_panic_in_the_ui_gives_the_terminal_back() {
     assert_eq!(before, "icanon echo", "a shell's terminal to begin with");
     s.send(&["clear", "Enter"]);
     let run = format!(
-        "{} --ignored --exact panicking_ui --nocapture",
+        "{} --ignored --exact e2e_tmux::panicking_ui --nocapture",
         me.display()
     );
     s.send(&[&run, "Enter"]);
