@@ -58,9 +58,13 @@ pub enum Command {
         /// Terminal size, columns x rows.
         #[arg(long, default_value = "80x24")]
         size: String,
-        /// Keys to replay first: characters, and <Enter>, <Esc>, <Space>,
-        /// <Left>, <Right>, <Up>, <Down>, <C-c>.
-        #[arg(long, default_value = "")]
+        // The help is given as a string: rustdoc would read `<Enter>` in a
+        // doc comment as an HTML tag.
+        #[arg(
+            long,
+            default_value = "",
+            help = "Keys to replay first: characters, and <Enter>, <Esc>, <Space>, <Left>, <Right>, <Up>, <Down>, <C-c>"
+        )]
         keys: String,
         #[arg(long)]
         ascii: bool,

@@ -46,7 +46,8 @@ pub struct PlanView {
 /// What the search knows of one cell.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CellNote {
-    /// Moves into this cell rejected, by rule ([`Rule::ALL`] order).
+    /// Moves into this cell rejected, by rule
+    /// ([`skyroute_core::rules::Rule::ALL`] order).
     pub rejected: [u32; 5],
 }
 
