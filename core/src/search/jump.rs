@@ -21,6 +21,8 @@
 
 use crate::model::airspace::{CellId, Grid};
 use crate::rules::StaticObstacles;
+use crate::search::labels::Label;
+use crate::search::{START, Search, StateId};
 
 /// The free cells of a grid as bits, by rows and by columns, each line
 /// padded with a blocked word at both ends and with a blocked line beyond
@@ -340,6 +342,57 @@ impl JumpGrid<'_> {
 
     pub fn id(&self, c: i64, r: i64) -> CellId {
         self.grid.id(c as u32, r as u32)
+    }
+}
+
+impl Search {
+    /// Expands a state by jump points: its successors are the jump points
+    /// in the pruned directions, each a straight run of moves away.
+    pub(super) fn expand_jump(&mut self, state: StateId, cell: CellId, g: f64) {
+        let (c, r) = self.begin_expansion(state, cell, g, f64::NAN);
+        let (c, r) = (c as i64, r as i64);
+        let Search {
+            rules,
+            labels,
+            jump_dirs,
+            ..
+        } = self;
+        let grid = rules.grid;
+        let from = (state != START).then(|| {
+            let p = labels.recs[state as usize].parent;
+            let pc = if p == START { rules.start } else { p };
+            let (pcc, pcr) = grid.col_row(pc);
+            ((c - pcc as i64).signum(), (r - pcr as i64).signum())
+        });
+        let (gc, gr) = grid.col_row(rules.goal);
+        let jg = crate::search::jump::JumpGrid {
+            grid,
+            bits: rules.static_obstacles().jump_bits(),
+            goal: (gc as i64, gr as i64),
+        };
+        jg.directions(c, r, from, jump_dirs);
+        let (straight, diagonal) = rules.table.octile_lengths();
+        for &(dx, dy) in jump_dirs.iter() {
+            let Some((jx, jy)) = jg.jump(c, r, dx, dy) else {
+                continue;
+            };
+            // The moves' lengths as the table has them: exact multiples of
+            // its quantum, so the same G as the moves one by one.
+            let steps = (jx - c).abs().max((jy - r).abs()) as f64;
+            let unit = if dx != 0 && dy != 0 {
+                diagonal
+            } else {
+                straight
+            };
+            let label = Label {
+                g: g + steps * unit,
+                t: None,
+                parent: state,
+                at: (jx, jy),
+            };
+            labels.relax(rules, jg.id(jx, jy), label);
+        }
+        labels.end();
     }
 }
 
