@@ -4,8 +4,9 @@
 use super::plain::PlainLabels;
 use super::{Expansion, Outcome, StateId, Stats};
 use crate::heuristic::around_obstacles::ReverseDistance;
+use crate::heuristic::closed_form::GoalDistance;
 use crate::model::airspace::CellId;
-use crate::rules::{GoalDistance, Rules};
+use crate::rules::Rules;
 use crate::search::queue::{DialQueue, RadixHeap};
 
 #[derive(Clone, Copy, Default, bytemuck::Zeroable)]

@@ -69,6 +69,7 @@ mod timed;
 pub use route::Route;
 
 use crate::heuristic::around_obstacles::ReverseDistance;
+use crate::heuristic::closed_form::GoalDistance;
 use crate::model::airspace::CellId;
 use crate::rules::{MAX_MOVES, Nearby, Rule, Rules};
 use crate::search::queue::{DialQueue, RadixHeap};
@@ -369,7 +370,7 @@ impl Search {
             l.dial.set_span(2 * most + 4, least / 32);
         }
         self.col_row = ColRow::new(self.rules.grid.cols);
-        self.labels.to_goal = (!self.dijkstra).then(|| self.rules.goal_distance());
+        self.labels.to_goal = (!self.dijkstra).then(|| GoalDistance::of(&self.rules));
         // Plain costs are lengths, which the octile distance bounds well
         // (and exactly, in quanta); other costs and rules go round the
         // static obstacles.

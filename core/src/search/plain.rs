@@ -5,8 +5,9 @@
 use super::bits::{ColRow, bits, ones};
 use super::labels::CellRec;
 use super::{Outcome, START, Search, StateId, Stats, Status, Successor};
+use crate::heuristic::closed_form::GoalDistance;
 use crate::model::airspace::CellId;
-use crate::rules::{GoalDistance, MoveTable, Rule, Rules, StaticObstacles};
+use crate::rules::{MoveTable, Rule, Rules, StaticObstacles};
 use crate::search::queue::DialQueue;
 
 /// [`Labels`] as a plain expansion relaxes them ([`Labels::plain`]).
