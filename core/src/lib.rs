@@ -60,6 +60,7 @@ pub mod heuristic;
 pub mod model;
 pub mod movingai;
 pub mod plan;
+mod queue;
 pub mod random;
 pub mod rules;
 pub mod scenario;

@@ -30,8 +30,8 @@
 
 use crate::model::airspace::CellId;
 use crate::model::geometry::v2;
+use crate::queue::RadixHeap;
 use crate::rules::Rules;
-use crate::search::queue::RadixHeap;
 
 /// What H gives up to the rounding of sums: the reverse search adds the
 /// same costs in another order than the forward search does. 1e-10 of a

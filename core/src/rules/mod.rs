@@ -17,12 +17,14 @@
 
 mod checks;
 mod cost;
+mod jump_bits;
 mod move_table;
 mod obstacles;
 mod time;
 
 pub use checks::Leg;
 pub use cost::{MoveCost, Terms};
+pub use jump_bits::{JumpBits, OPEN_SHARE_TO_JUMP};
 pub use move_table::{G_BITS, MAX_MOVES, MoveStep, MoveTable};
 pub use obstacles::StaticObstacles;
 pub use time::{Nearby, TimeSlots};

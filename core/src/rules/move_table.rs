@@ -33,7 +33,7 @@ pub struct MoveStep {
 /// (G in 49 bits of an 8-byte record, H in quanta: the octile distance
 /// exactly, the straight line rounded down,
 /// [`GoalDistance::at_quanta`](crate::heuristic::closed_form::GoalDistance::at_quanta);
-/// F exact, [`crate::search::queue::RadixHeap::set_exact`]). The quantum is below
+/// F exact, `crate::queue::RadixHeap::set_exact`). The quantum is below
 /// 2^-22 of a cell's width on the largest grid (4096 x 4096, 32
 /// directions; below 2^-29 on a 512 x 512 map of 8 directions), and
 /// rounding up keeps every H that is a straight-line distance admissible.

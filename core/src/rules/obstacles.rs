@@ -1,7 +1,7 @@
 //! The static obstacles compiled once per grid and neighbourhood: for every
 //! cell, a bit per move that touches a static area or static weather.
 
-use super::Rule;
+use super::{JumpBits, Rule};
 use crate::model::airspace::{CellId, Grid, Weather};
 use crate::model::geometry::{Shape, TOUCH_EPS};
 use crate::model::moves::Moves;
@@ -44,7 +44,7 @@ pub struct StaticObstacles {
     masks: Masks,
     /// The free cells as bits, for jump point search, made when first
     /// asked for.
-    jump_bits: std::sync::OnceLock<crate::search::jump::JumpBits>,
+    jump_bits: std::sync::OnceLock<JumpBits>,
     /// The grid they were compiled for.
     grid: Grid,
 }
@@ -106,11 +106,11 @@ impl StaticObstacles {
         }
     }
 
-    /// The free cells as bits ([`crate::search::jump::JumpBits`]) of the grid
+    /// The free cells as bits ([`JumpBits`]) of the grid
     /// these obstacles were compiled for.
-    pub fn jump_bits(&self) -> &crate::search::jump::JumpBits {
+    pub fn jump_bits(&self) -> &JumpBits {
         self.jump_bits
-            .get_or_init(|| crate::search::jump::JumpBits::new(&self.grid, self))
+            .get_or_init(|| JumpBits::new(&self.grid, self))
     }
 
     /// Whether a cell is an obstacle cell of the restricted layer.

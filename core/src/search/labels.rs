@@ -6,8 +6,8 @@ use super::{Expansion, Outcome, StateId, Stats};
 use crate::heuristic::around_obstacles::ReverseDistance;
 use crate::heuristic::closed_form::GoalDistance;
 use crate::model::airspace::CellId;
+use crate::queue::{DialQueue, RadixHeap};
 use crate::rules::Rules;
-use crate::search::queue::{DialQueue, RadixHeap};
 
 #[derive(Clone, Copy, Default, bytemuck::Zeroable)]
 #[repr(C)]

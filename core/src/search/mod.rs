@@ -38,11 +38,11 @@
 //! - Dijkstra's algorithm (`dijkstra`): 0.
 //!
 //! # Storage
-//! The open list is a radix heap ([`crate::search::queue`]): A* with a consistent
-//! heuristic takes out F values that never decrease, which is all a radix
-//! heap needs. A plain search, whose F are whole quanta that lie within
+//! The open list is a radix heap (`crate::queue::RadixHeap`): A* with a
+//! consistent heuristic takes out F values that never decrease, which is
+//! all a radix heap needs. A plain search, whose F are whole quanta that lie within
 //! twice the longest move above the least, uses Dial's buckets instead
-//! ([`crate::search::queue::DialQueue`]), which never move an item twice; and
+//! (`crate::queue::DialQueue`), which never move an item twice; and
 //! [`Search::run`] runs it as one loop over the same pop and expansion
 //! that [`Search::step`] does one at a time.
 //!
@@ -56,13 +56,24 @@
 //! between queries: a generation counter marks which entries belong to the
 //! current query, so a new query clears nothing (the 8-byte records, once
 //! in 255 queries).
+//!
+//! # Layers
+//! The top-level modules of the library depend on each other in one
+//! direction only (a test module may reach higher, for its fixtures):
+//! `model` <- `scenario` <- `rules` <- `heuristic` <- `search` <- `plan` <-
+//! `simulation`, `random`; `movingai` builds on `search`. `queue`, the open
+//! lists, depends on nothing and serves both `heuristic` (its reverse
+//! search) and `search`. The bitmap that jump points read
+//! ([`crate::rules::JumpBits`]) is compiled and cached with the static
+//! obstacles in `rules`; the jumps themselves are here ([`jump`]).
+//! (`scenario` still calls `movingai` to load a `.map` file: the one edge
+//! against these layers, outside this module.)
 
 mod bits;
 mod inspect;
 pub mod jump;
 mod labels;
 mod plain;
-pub mod queue;
 mod route;
 mod timed;
 
@@ -71,8 +82,8 @@ pub use route::Route;
 use crate::heuristic::around_obstacles::ReverseDistance;
 use crate::heuristic::closed_form::GoalDistance;
 use crate::model::airspace::CellId;
+use crate::queue::{DialQueue, RadixHeap};
 use crate::rules::{MAX_MOVES, Nearby, Rule, Rules};
-use crate::search::queue::{DialQueue, RadixHeap};
 use bits::ColRow;
 use labels::{CellRec, Labels, Rec};
 use plain::Popped;
@@ -199,7 +210,7 @@ impl std::error::Error for SetupError {}
 pub enum JumpPoints {
     /// Never: always the plain search, state by state.
     Off,
-    /// Where they pay ([`crate::search::jump::JumpBits::pays`]): on grids open
+    /// Where they pay ([`crate::rules::JumpBits::pays`]): on grids open
     /// enough that they are faster than the plain search. What every plan
     /// does.
     #[default]
@@ -558,7 +569,7 @@ impl Search {
     /// Whether [`Search::run`] searches this query by jump points: where
     /// they are exact ([`Search::can_jump`]) and allowed, and, for
     /// [`JumpPoints::Auto`], where the grid is open enough that they pay
-    /// ([`crate::search::jump::JumpBits::pays`]).
+    /// ([`crate::rules::JumpBits::pays`]).
     pub fn will_jump(&self) -> bool {
         self.can_jump()
             && match self.jump_points {

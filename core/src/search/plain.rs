@@ -7,8 +7,8 @@ use super::labels::CellRec;
 use super::{Outcome, START, Search, StateId, Stats, Status, Successor};
 use crate::heuristic::closed_form::GoalDistance;
 use crate::model::airspace::CellId;
+use crate::queue::DialQueue;
 use crate::rules::{MoveTable, Rule, Rules, StaticObstacles};
-use crate::search::queue::DialQueue;
 
 /// [`Labels`] as a plain expansion relaxes them ([`Labels::plain`]).
 pub(super) struct PlainLabels<'a> {
