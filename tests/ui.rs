@@ -325,8 +325,8 @@ fn stepping_forward_and_back_replays_the_same_search() {
     assert_eq!(a.steps, 10);
     let again = a.search.last_expansion();
     assert_eq!(
-        (again.state, again.g, again.successors.len()),
-        (tenth.state, tenth.g, tenth.successors.len())
+        (again.state, again.cost_so_far, again.successors.len()),
+        (tenth.state, tenth.cost_so_far, tenth.successors.len())
     );
     update(&mut a, Action::RunToEnd);
     assert!(a.search.is_done());

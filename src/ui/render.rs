@@ -437,7 +437,7 @@ fn render_panel(app: &App, look: Look, area: Rect, scale: Scale, buf: &mut Buffe
             head("Node"),
             Span::raw(format!(
                 "({c},{r}) F {:.2} = G {:.2} + H {:.2} + A {:.2} + D {:.2}",
-                e.g + e.h,
+                e.cost_so_far + e.h,
                 t.distance_nmi,
                 e.h,
                 t.turn_cost,

@@ -90,6 +90,14 @@ impl Rules {
             .fold(0, |m, dir| m | 1 << dir)
     }
 
+    /// Whether a cell lies beyond Dmax of the reference route, so that no
+    /// move may end in it (the corridor's outside; false without Dmax).
+    pub fn beyond_dmax(&self, cell: CellId) -> bool {
+        self.limits
+            .dmax_nmi
+            .is_some_and(|d| self.deviation(cell) > d + LIMIT_EPS)
+    }
+
     /// The deviation of a move's end `b` from the reference route, nmi (0
     /// where it does not matter), or `Err(Dmax)` beyond Dmax.
     #[inline(always)]
@@ -137,7 +145,7 @@ impl Rules {
             return None;
         }
         let length_nmi = self.table.step(dir).length_nmi;
-        Some(length_nmi + self.deviation_cost(length_nmi, deviation_nmi))
+        Some(self.static_move_cost(length_nmi, deviation_nmi))
     }
 
     /// The rest of [`Rules::check_at`] for a move whose turn, `turn_deg`
@@ -180,15 +188,7 @@ impl Rules {
                 )?,
             }
         }
-        let cost = length_nmi
-            + self.cost.turn_weight * turn_deg
-            + self.deviation_cost(length_nmi, deviation_nmi);
-        Ok(MoveCost {
-            length_nmi,
-            turn_deg,
-            deviation_nmi,
-            cost,
-        })
+        Ok(self.move_cost(length_nmi, turn_deg, deviation_nmi))
     }
 
     /// Checks standing at the start at `t0`, for a route of no moves (start
@@ -206,5 +206,32 @@ impl Rules {
             return Err(Rule::Separation);
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::airspace::CellId;
+    use crate::rules::Rules;
+    use crate::scenario::{CASE1_TOML, Scenario};
+    use crate::search::{Search, Step};
+
+    #[test]
+    fn no_state_beyond_dmax_is_reached() {
+        let s = Scenario::from_toml("case1.toml", CASE1_TOML).unwrap();
+        let rules = Rules::for_scenario(&s);
+        let dmax = rules.limits.dmax_nmi.expect("case 1 has a Dmax");
+        let beyond = (0..rules.grid.cell_count() as CellId).filter(|&c| rules.beyond_dmax(c));
+        assert!(beyond.clone().count() > 100);
+        assert!(beyond.clone().all(|c| rules.deviation(c) > dmax));
+        let mut search = Search::new(rules.clone(), false).unwrap();
+        while let Step::Expanded(_) = search.step() {}
+        for (state, _, _) in search.reached() {
+            let (cell, _, _) = search.decode(state);
+            assert!(!rules.beyond_dmax(cell), "cell {cell}");
+        }
+        let mut free = rules.clone();
+        free.limits.dmax_nmi = None;
+        assert!((0..free.grid.cell_count() as CellId).all(|c| !free.beyond_dmax(c)));
     }
 }

@@ -16,14 +16,14 @@
 //! deviation(end node)`, all in nmi-equivalents.
 
 mod checks;
-mod cost;
+pub mod cost;
 mod jump_bits;
 mod move_table;
 mod obstacles;
 mod time;
 
 pub use checks::Leg;
-pub use cost::{MoveCost, Terms};
+pub use cost::{MoveCost, StateCost, Terms};
 pub use jump_bits::{JumpBits, OPEN_SHARE_TO_JUMP};
 pub use move_table::{G_BITS, MAX_MOVES, MoveStep, MoveTable};
 pub use obstacles::StaticObstacles;
@@ -57,6 +57,19 @@ impl Rule {
         Rule::Weather,
         Rule::Separation,
     ];
+
+    /// The rules with a count above zero in `counts` (indexed in the
+    /// order of [`Rule::ALL`], as [`crate::search::Stats::rejected`]), most
+    /// frequent first (in that order among equal counts).
+    pub fn by_count<T: Copy + Ord + Default>(counts: &[T; 5]) -> Vec<(Rule, T)> {
+        let mut v: Vec<(Rule, T)> = Rule::ALL
+            .iter()
+            .map(|&r| (r, counts[r as usize]))
+            .filter(|x| x.1 > T::default())
+            .collect();
+        v.sort_by_key(|x| std::cmp::Reverse(x.1));
+        v
+    }
 
     pub fn as_str(self) -> &'static str {
         match self {
@@ -290,4 +303,24 @@ pub(crate) fn rules_on(cols: u32, rows: u32, cell_nmi: f64, n: Neighborhood) -> 
     };
     s.search.neighborhood = n;
     Rules::for_scenario(&s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Rule;
+
+    #[test]
+    fn rules_by_count_are_the_counted_ones_most_frequent_first() {
+        assert_eq!(Rule::by_count(&[0u32; 5]), vec![]);
+        assert_eq!(
+            Rule::by_count(&[3u32, 0, 7, 3, 1]),
+            vec![
+                (Rule::Restricted, 7),
+                (Rule::Amax, 3),
+                (Rule::Weather, 3),
+                (Rule::Separation, 1)
+            ]
+        );
+        assert_eq!(Rule::by_count(&[0u64, 2, 0, 0, 0]), vec![(Rule::Dmax, 2)]);
+    }
 }

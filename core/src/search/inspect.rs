@@ -3,6 +3,16 @@
 use super::labels::CellRec;
 use super::{START, Search, StateId, Status};
 use crate::model::airspace::CellId;
+use crate::rules::StateCost;
+
+/// The label a search holds for a state: its cost so far (G + A + D,
+/// [`crate::rules::cost`]) and whether the state was expanded.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StateLabel {
+    pub state: StateId,
+    pub cost_so_far: f64,
+    pub closed: bool,
+}
 
 impl Search {
     /// How many states each cell has (headings times slots); the states of
@@ -70,7 +80,7 @@ impl Search {
                 .then(|| (l.cell_g(r), r & CellRec::CLOSED != 0));
         }
         let r = &self.labels.recs[state as usize];
-        (r.stamp >> 1 == self.labels.generation).then_some((r.g, r.stamp & 1 == 1))
+        (r.stamp >> 1 == self.labels.generation).then_some((r.cost_so_far, r.stamp & 1 == 1))
     }
 
     /// Whether states have [`CellRec`] records: a plain search, state by
@@ -96,5 +106,117 @@ impl Search {
     pub fn reached(&self) -> impl Iterator<Item = (StateId, f64, bool)> + '_ {
         let states = self.rules.grid.cell_count() * self.headings * self.slots;
         (0..states as StateId).filter_map(|s| self.label(s).map(|(g, closed)| (s, g, closed)))
+    }
+
+    /// The cheapest label this query holds for a cell, over its headings
+    /// and time slots (the first of equal ones), or the start's label for
+    /// the start cell; `None` where no state of the cell was reached.
+    pub fn best_label(&self, cell: CellId) -> Option<StateLabel> {
+        let label = |state| {
+            self.label(state).map(|(cost_so_far, closed)| StateLabel {
+                state,
+                cost_so_far,
+                closed,
+            })
+        };
+        if cell == self.rules.start
+            && let Some(l) = label(START)
+        {
+            return Some(l);
+        }
+        let per_cell = self.states_per_cell();
+        let base = cell as usize * per_cell;
+        (base..base + per_cell)
+            .filter_map(|s| label(s as StateId))
+            .min_by(|a, b| a.cost_so_far.total_cmp(&b.cost_so_far))
+    }
+
+    /// F = G + H + A + D of a reached state: the terms of the best route
+    /// known to it ([`Search::route_to`], [`crate::rules::Rules::terms`]),
+    /// its label's cost and H of its cell ([`Search::h`]); `None` where the
+    /// state was not reached in this query.
+    pub fn cost_of(&self, state: StateId) -> Option<StateCost> {
+        let (cost_so_far, _) = self.label(state)?;
+        let (cell, _, _) = self.decode(state);
+        Some(StateCost {
+            terms: self.rules.terms(&self.route_to(state).cells),
+            cost_so_far,
+            h: self.h(cell),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::airspace::CellId;
+    use crate::rules::Rules;
+    use crate::scenario::{CASE1_TOML, Scenario};
+    use crate::search::{Search, Step};
+
+    fn case1() -> Search {
+        let s = Scenario::from_toml("case1.toml", CASE1_TOML).unwrap();
+        Search::new(Rules::for_scenario(&s), false).unwrap()
+    }
+
+    #[test]
+    fn the_cost_of_an_expanded_state_is_its_label_and_h() {
+        let mut search = case1();
+        let mut expanded = 0;
+        while let Step::Expanded(e) = search.step() {
+            let (state, cost_so_far, h) = (e.state, e.cost_so_far, e.h);
+            let c = search.cost_of(state).expect("an expanded state is reached");
+            assert_eq!(c.cost_so_far, cost_so_far);
+            assert_eq!(c.h, Some(h));
+            assert_eq!(c.f(), Some(cost_so_far + h));
+            assert!((c.terms.total - cost_so_far).abs() < 1e-9, "{c:?}");
+            expanded += 1;
+        }
+        assert!(expanded > 100);
+        let route = search.route().expect("case 1 has a route");
+        let goal = search.best_label(search.rules().goal).unwrap();
+        let c = search.cost_of(goal.state).unwrap();
+        assert_eq!(c.terms, search.rules().terms(&route.cells));
+        assert_eq!(c.cost_so_far, route.cost);
+        assert_eq!(c.f(), Some(route.cost), "H is 0 at the goal");
+    }
+
+    #[test]
+    fn the_best_label_of_a_cell_is_its_cheapest_state() {
+        let mut search = case1();
+        assert_eq!(search.best_label(search.rules().start), None);
+        for _ in 0..60 {
+            search.step();
+        }
+        let rules = search.rules().clone();
+        let (mut reached, mut cells) = (0, 0);
+        // The start state is not in the state array (`reached`): its cell
+        // is checked below.
+        for cell in (0..rules.grid.cell_count() as CellId).filter(|&c| c != rules.start) {
+            let cheapest = search
+                .reached()
+                .filter(|&(s, _, _)| search.decode(s).0 == cell)
+                .map(|(_, g, _)| g)
+                .min_by(f64::total_cmp);
+            let best = search.best_label(cell);
+            assert_eq!(best.map(|l| l.cost_so_far), cheapest, "cell {cell}");
+            if let Some(l) = best {
+                assert_eq!(search.decode(l.state).0, cell);
+                assert_eq!(search.label(l.state), Some((l.cost_so_far, l.closed)));
+                assert!(search.cost_of(l.state).is_some());
+                reached += 1;
+            } else {
+                cells += 1;
+            }
+        }
+        assert!(reached > 60 && cells > 0, "{reached} reached, {cells} not");
+        let start = search.best_label(rules.start).unwrap();
+        assert_eq!(
+            (start.state, start.cost_so_far, start.closed),
+            (crate::search::START, 0.0, true)
+        );
+        assert_eq!(
+            search.cost_of(start.state).unwrap().terms,
+            Default::default()
+        );
     }
 }

@@ -193,7 +193,7 @@ impl Search {
                 straight
             };
             let label = Label {
-                g: g + steps * unit,
+                cost_so_far: g + steps * unit,
                 t: None,
                 parent: state,
                 at: (jx, jy),

@@ -12,7 +12,8 @@ use crate::rules::Rules;
 #[derive(Clone, Copy, Default, bytemuck::Zeroable)]
 #[repr(C)]
 pub(super) struct Rec {
-    pub(super) g: f64,
+    /// The label's cost so far, G + A + D ([`crate::rules::cost`]).
+    pub(super) cost_so_far: f64,
     pub(super) parent: StateId,
     /// `generation << 1 | closed`; a generation other than the current one
     /// means "not reached in this query".
@@ -51,7 +52,8 @@ const _: () = assert!(64 - CellRec::G_SHIFT == crate::rules::G_BITS);
 /// (for H, worked out only if the label is kept).
 #[derive(Clone, Copy)]
 pub(super) struct Label {
-    pub(super) g: f64,
+    /// G + A + D from the start ([`crate::rules::cost`]).
+    pub(super) cost_so_far: f64,
     pub(super) t: Option<f64>,
     pub(super) parent: StateId,
     pub(super) at: (i64, i64),
@@ -129,7 +131,7 @@ impl Labels {
         };
         last.state = state;
         last.cell = cell;
-        last.g = g;
+        last.cost_so_far = g;
         let (c, r) = rules.grid.col_row(cell);
         last.h = self.h(rules, (c as i64, r as i64));
         last.t = t;
@@ -190,11 +192,14 @@ impl Labels {
         // array).
         let times = &self.times;
         let earlier = || l.t.is_some_and(|t| t < times[id as usize]);
-        if !(fresh || l.g < rec.g || (l.g == rec.g && earlier())) {
+        if !(fresh
+            || l.cost_so_far < rec.cost_so_far
+            || (l.cost_so_far == rec.cost_so_far && earlier()))
+        {
             return Outcome::NotBetter(id);
         }
         *rec = Rec {
-            g: l.g,
+            cost_so_far: l.cost_so_far,
             parent: l.parent,
             stamp: open,
         };
@@ -202,7 +207,7 @@ impl Labels {
             self.times[id as usize] = t;
         }
         let h = self.h(rules, l.at);
-        self.heap.push(l.g + h, id);
+        self.heap.push(l.cost_so_far + h, id);
         self.opened(id, fresh)
     }
 }

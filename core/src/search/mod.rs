@@ -77,6 +77,7 @@ mod plain;
 mod route;
 mod timed;
 
+pub use inspect::StateLabel;
 pub use route::Route;
 
 use crate::heuristic::around_obstacles::ReverseDistance;
@@ -140,8 +141,8 @@ pub struct Successor {
 pub struct Expansion {
     pub state: StateId,
     pub cell: CellId,
-    /// G + A + D so far.
-    pub g: f64,
+    /// The label's cost so far, G + A + D ([`crate::rules::cost`]).
+    pub cost_so_far: f64,
     /// H ([`Search::h`]).
     pub h: f64,
     pub t: f64,
@@ -504,10 +505,10 @@ impl Search {
             }
             self.labels.recs[state as usize].stamp |= 1;
             if self.jumping {
-                self.expand_jump(state, cell, r.g);
+                self.expand_jump(state, cell, r.cost_so_far);
             } else {
                 let t = self.time_of(state);
-                self.expand(state, cell, heading, r.g, t);
+                self.expand(state, cell, heading, r.cost_so_far, t);
             }
             return Step::Expanded(&self.last);
         }

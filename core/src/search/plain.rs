@@ -47,13 +47,18 @@ impl PlainGrid<'_> {
     /// the grid, and those of them that the static areas and the static
     /// weather block.
     #[inline(always)]
-    pub(super) fn judge(&self, cell: CellId) -> ((u32, u32), u32, u32, u32) {
+    pub(super) fn judge(&self, cell: CellId) -> Verdicts {
         let (c, r) = self.col_row.of(cell);
         let inside = self.table.inside_mask(c, r, self.cols, self.rows);
         let masks = self.obstacles.masks(cell);
         let restricted = masks as u32 & inside;
         let weather = (masks >> 32) as u32 & inside & !restricted;
-        ((c, r), inside, restricted, weather)
+        Verdicts {
+            at: (c, r),
+            inside,
+            restricted,
+            weather,
+        }
     }
 
     /// The move `dir` from `cell` (at column and row `at`) reached at cost
@@ -67,7 +72,7 @@ impl PlainGrid<'_> {
         dir: usize,
         g: u64,
         start: bool,
-    ) -> (CellId, u64, u64, (i64, i64)) {
+    ) -> PlainMove {
         let step = self.table.step(dir);
         let to = (cell as isize + step.id_delta) as CellId;
         let from = if start {
@@ -76,8 +81,40 @@ impl PlainGrid<'_> {
             dir as u64 + 1
         };
         let at = (at.0 as i64 + step.dx as i64, at.1 as i64 + step.dy as i64);
-        (to, from, g + step.quanta, at)
+        PlainMove {
+            to,
+            from,
+            g: g + step.quanta,
+            at,
+        }
     }
+}
+
+/// The moves from one cell of a plain search as the static obstacles judge
+/// them ([`PlainGrid::judge`]), as masks of directions.
+#[derive(Clone, Copy)]
+pub(super) struct Verdicts {
+    /// The cell's column and row.
+    pub(super) at: (u32, u32),
+    /// The moves that end inside the grid.
+    pub(super) inside: u32,
+    /// Those of them that touch a static area.
+    pub(super) restricted: u32,
+    /// Those of them, not restricted, that touch static weather.
+    pub(super) weather: u32,
+}
+
+/// One move of a plain search ([`PlainGrid::move_to`]).
+#[derive(Clone, Copy)]
+pub(super) struct PlainMove {
+    /// The cell it reaches.
+    pub(super) to: CellId,
+    /// The move into `to` as its record has it ([`CellRec::FROM`]).
+    pub(super) from: u64,
+    /// G at `to`, in quanta.
+    pub(super) g: u64,
+    /// The column and row of `to`.
+    pub(super) at: (i64, i64),
 }
 
 /// What [`PlainLabels::pop`] took off the open list.
@@ -158,7 +195,12 @@ impl PlainLabels<'_> {
     /// [`START`].
     #[inline(always)]
     pub(super) fn expand(&mut self, grid: &PlainGrid, cell: CellId, g: u64, start: bool) {
-        let (at, inside, restricted, weather) = grid.judge(cell);
+        let Verdicts {
+            at,
+            inside,
+            restricted,
+            weather,
+        } = grid.judge(cell);
         self.stats.expanded += 1;
         self.stats.rejected[Rule::Restricted as usize] += ones(restricted);
         self.stats.rejected[Rule::Weather as usize] += ones(weather);
@@ -167,8 +209,8 @@ impl PlainLabels<'_> {
             self.relax_all_eight(grid, cell, at, g, free);
         } else {
             for dir in bits(free) {
-                let (to, from, g2, at2) = grid.move_to(cell, at, dir, g, start);
-                self.relax(to, from, g2, at2);
+                let m = grid.move_to(cell, at, dir, g, start);
+                self.relax(m.to, m.from, m.g, m.at);
             }
         }
         self.stats.max_open = self.stats.max_open.max(self.open.len());
@@ -200,8 +242,8 @@ impl PlainLabels<'_> {
             kept |= (keep as u32) << dir;
         }
         for dir in bits(kept) {
-            let (to, from, g2, at2) = grid.move_to(cell, at, dir, g, false);
-            self.open_label(to, from, g2, at2);
+            let m = grid.move_to(cell, at, dir, g, false);
+            self.open_label(m.to, m.from, m.g, m.at);
         }
     }
 }
@@ -228,22 +270,27 @@ impl Search {
             ..
         } = self;
         let grid = PlainGrid::of(rules, *col_row);
-        let (at, inside, restricted, weather) = grid.judge(cell);
+        let Verdicts {
+            at,
+            inside,
+            restricted,
+            weather,
+        } = grid.judge(cell);
         labels.stats.rejected[Rule::Restricted as usize] += ones(restricted);
         labels.stats.rejected[Rule::Weather as usize] += ones(weather);
         let mut plain = labels.plain();
         for dir in bits(inside) {
-            let (to, from, g2, at2) = grid.move_to(cell, at, dir, g, state == START);
+            let m = grid.move_to(cell, at, dir, g, state == START);
             let outcome = if restricted >> dir & 1 == 1 {
                 Outcome::Rejected(Rule::Restricted)
             } else if weather >> dir & 1 == 1 {
                 Outcome::Rejected(Rule::Weather)
             } else {
-                plain.relax(to, from, g2, at2)
+                plain.relax(m.to, m.from, m.g, m.at)
             };
             last.successors.push(Successor {
                 dir: dir as u8,
-                to,
+                to: m.to,
                 outcome,
             });
         }

@@ -103,7 +103,7 @@ impl Search {
                     };
                     let id = ((to as usize * headings + heading2) * slots + slot) as StateId;
                     let label = Label {
-                        g: g + m.cost,
+                        cost_so_far: g + m.cost,
                         t: timed.map(|_| t2),
                         parent: state,
                         at: (nc, nr),
