@@ -270,20 +270,15 @@ impl Search {
             ..
         } = self;
         let grid = PlainGrid::of(rules, *col_row);
-        let Verdicts {
-            at,
-            inside,
-            restricted,
-            weather,
-        } = grid.judge(cell);
-        labels.stats.rejected[Rule::Restricted as usize] += ones(restricted);
-        labels.stats.rejected[Rule::Weather as usize] += ones(weather);
+        let v = grid.judge(cell);
+        labels.stats.rejected[Rule::Restricted as usize] += ones(v.restricted);
+        labels.stats.rejected[Rule::Weather as usize] += ones(v.weather);
         let mut plain = labels.plain();
-        for dir in bits(inside) {
-            let m = grid.move_to(cell, at, dir, g, state == START);
-            let outcome = if restricted >> dir & 1 == 1 {
+        for dir in bits(v.inside) {
+            let m = grid.move_to(cell, v.at, dir, g, state == START);
+            let outcome = if v.restricted >> dir & 1 == 1 {
                 Outcome::Rejected(Rule::Restricted)
-            } else if weather >> dir & 1 == 1 {
+            } else if v.weather >> dir & 1 == 1 {
                 Outcome::Rejected(Rule::Weather)
             } else {
                 plain.relax(m.to, m.from, m.g, m.at)
