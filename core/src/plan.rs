@@ -5,7 +5,7 @@
 use crate::model::airspace::CellId;
 use crate::model::geometry::Vec2;
 use crate::rules::{Rules, Terms};
-use crate::search::{Route, Search, SetupError, Stats};
+use crate::search::{Route, Search, SearchOptions, SetupError, Stats};
 use std::time::{Duration, Instant};
 
 /// The closest another aircraft came.
@@ -69,9 +69,9 @@ pub fn plan_with(search: &mut Search, rules: Rules) -> Result<Plan, SetupError> 
     Ok(Plan::of_search(search, t.elapsed()))
 }
 
-/// Plans the query `rules`; `dijkstra` sets H = 0.
-pub fn plan(rules: &Rules, dijkstra: bool) -> Result<Plan, SetupError> {
-    let mut search = Search::new(rules.clone(), dijkstra)?;
+/// Plans the query `rules`, searching as `options` say.
+pub fn plan(rules: &Rules, options: impl Into<SearchOptions>) -> Result<Plan, SetupError> {
+    let mut search = Search::new(rules.clone(), options)?;
     plan_with(&mut search, rules.clone())
 }
 
@@ -131,8 +131,11 @@ pub struct Relaxations {
 /// routes of a tighter one; where time is kept in the states this holds for
 /// routes, not exactly for the search's state space, so the values are the
 /// smallest found by the search over the candidates.
-pub fn relaxations(rules: &Rules, dijkstra: bool) -> Result<Relaxations, SetupError> {
-    let mut search = Search::new(rules.clone(), dijkstra)?;
+pub fn relaxations(
+    rules: &Rules,
+    options: impl Into<SearchOptions>,
+) -> Result<Relaxations, SetupError> {
+    let mut search = Search::new(rules.clone(), options)?;
     let mut feasible = |r: Rules| -> Result<bool, SetupError> {
         search.reset(r)?;
         Ok(search.run().is_some())

@@ -14,6 +14,7 @@ use crate::model::moves::Neighborhood;
 use crate::plan::plan;
 use crate::rules::Rules;
 use crate::scenario::{Aircraft, CostWeights, Limits, Scenario, SearchSettings};
+use crate::search::SearchOptions;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -52,7 +53,7 @@ pub fn random_scenario(spec: &RandomSpec) -> Option<Scenario> {
         // Round-trip through the file format so that what is printed is
         // exactly what `plan` will read, and the gates are validated.
         let s = Scenario::from_toml("random", &s.to_toml()).ok()?;
-        let p = plan(&Rules::for_scenario(&s), false).ok()?;
+        let p = plan(&Rules::for_scenario(&s), SearchOptions::default()).ok()?;
         p.found().then_some(s)
     })
 }

@@ -14,7 +14,7 @@ use crate::model::geometry::{TOUCH_EPS, Vec2, heading_deg};
 use crate::plan::{Separation, plan_with};
 use crate::rules::Rules;
 use crate::scenario::{Scenario, Update};
-use crate::search::{Search, SetupError};
+use crate::search::{Search, SearchOptions, SetupError};
 use std::time::Duration;
 
 /// One planning event of a flight.
@@ -83,9 +83,9 @@ pub struct Simulator {
 
 impl Simulator {
     /// Plans the scenario (with its limits as they are) at t = 0.
-    pub fn new(s: &Scenario, dijkstra: bool) -> Result<Simulator, SetupError> {
+    pub fn new(s: &Scenario, options: impl Into<SearchOptions>) -> Result<Simulator, SetupError> {
         let rules = Rules::for_scenario(s);
-        let mut search = Search::new(rules.clone(), dijkstra)?;
+        let mut search = Search::new(rules.clone(), options)?;
         let first = plan_with(&mut search, rules.clone())?;
         let replans = vec![Replan {
             at_s: 0.0,
@@ -254,8 +254,8 @@ impl Simulator {
 }
 
 /// Flies the scenario: plans at t = 0, then replans at each update.
-pub fn fly(s: &Scenario, dijkstra: bool) -> Result<Flight, SetupError> {
-    let mut sim = Simulator::new(s, dijkstra)?;
+pub fn fly(s: &Scenario, options: impl Into<SearchOptions>) -> Result<Flight, SetupError> {
+    let mut sim = Simulator::new(s, options)?;
     sim.advance(f64::INFINITY)?;
     Ok(sim.flight())
 }

@@ -11,6 +11,7 @@ use skyroute_core::plan::{plan, relaxations};
 use skyroute_core::random::{RandomSpec, random_scenario};
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
+use skyroute_core::search::{Heuristic, SearchOptions};
 use skyroute_core::simulation::fly;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -128,6 +129,19 @@ pub enum PlanFormat {
 pub enum FlyFormat {
     Text,
     Json,
+}
+
+/// The search options of the `--dijkstra` flag: Dijkstra's algorithm
+/// (H = 0), or A* with the best H; jump points as by default.
+fn search_options(dijkstra: bool) -> SearchOptions {
+    SearchOptions {
+        heuristic: if dijkstra {
+            Heuristic::Dijkstra
+        } else {
+            Heuristic::Best
+        },
+        ..SearchOptions::default()
+    }
 }
 
 fn usage_error(msg: String) -> ExitCode {
@@ -303,14 +317,14 @@ pub fn run(cli: Cli) -> ExitCode {
                 return usage_error(e);
             }
             let rules = Rules::for_scenario(&s);
-            let p = match plan(&rules, dijkstra) {
+            let p = match plan(&rules, search_options(dijkstra)) {
                 Ok(p) => p,
                 Err(e) => return usage_error(e.to_string()),
             };
             let relax = if p.found() {
                 None
             } else {
-                match relaxations(&rules, dijkstra) {
+                match relaxations(&rules, search_options(dijkstra)) {
                     Ok(r) => Some(r),
                     Err(e) => return usage_error(e.to_string()),
                 }
@@ -351,7 +365,7 @@ pub fn run(cli: Cli) -> ExitCode {
                 Ok(s) => s,
                 Err(code) => return code,
             };
-            let f = match fly(&s, dijkstra) {
+            let f = match fly(&s, search_options(dijkstra)) {
                 Ok(f) => f,
                 Err(e) => return usage_error(e.to_string()),
             };

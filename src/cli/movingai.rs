@@ -2,7 +2,7 @@
 //! planner and compare every length with the optimal one.
 
 use skyroute_core::movingai::{RunOptions, run_scen};
-use skyroute_core::search::JumpPoints;
+use skyroute_core::search::{JumpPoints, SearchOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -70,13 +70,15 @@ pub fn run_cli(args: &MovingAiArgs) -> ExitCode {
         }
     };
     let opts = RunOptions {
-        dijkstra: args.dijkstra,
-        every: args.every as usize,
-        jump_points: match (args.no_jump_points, args.jump_points) {
-            (true, _) => JumpPoints::Off,
-            (false, true) => JumpPoints::On,
-            (false, false) => JumpPoints::Auto,
+        search: SearchOptions {
+            jump_points: match (args.no_jump_points, args.jump_points) {
+                (true, _) => JumpPoints::Off,
+                (false, true) => JumpPoints::On,
+                (false, false) => JumpPoints::Auto,
+            },
+            ..super::search_options(args.dijkstra)
         },
+        every: args.every as usize,
     };
     let run = match run_scen(&scen, map.as_deref(), opts) {
         Ok(r) => r,

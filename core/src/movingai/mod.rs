@@ -18,7 +18,7 @@ use crate::model::geometry::{Shape, v2};
 use crate::model::moves::Neighborhood;
 use crate::rules::Rules;
 use crate::scenario::{Aircraft, CostWeights, Limits, MAX_GRID_SIDE, Scenario, SearchSettings};
-use crate::search::{JumpPoints, Search, SetupError};
+use crate::search::{JumpPoints, Search, SearchOptions, SetupError};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -578,11 +578,14 @@ pub struct Runner {
 }
 
 impl Runner {
-    /// A runner for the map `scenario` (from [`parse_map`]); `dijkstra`
-    /// sets H = 0.
-    pub fn new(scenario: &Scenario, dijkstra: bool) -> Result<Runner, SetupError> {
+    /// A runner for the map `scenario` (from [`parse_map`]), searching as
+    /// `options` say.
+    pub fn new(
+        scenario: &Scenario,
+        options: impl Into<SearchOptions>,
+    ) -> Result<Runner, SetupError> {
         let rules = Rules::for_scenario(scenario);
-        let search = Search::new(rules.clone(), dijkstra)?;
+        let search = Search::new(rules.clone(), options)?;
         Ok(Runner { rules, search })
     }
 
@@ -763,23 +766,20 @@ pub fn run_queries<'a>(
 /// How to run a scenario file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RunOptions {
-    /// Dijkstra's algorithm (H = 0) instead of A*.
-    pub dijkstra: bool,
+    /// Which H, and when to search by jump points ([`JumpPoints::Auto`], as
+    /// every plan does; [`JumpPoints::Off`] runs the plain search,
+    /// expansion by expansion).
+    pub search: SearchOptions,
     /// Run every `every`-th query (the first, the `every + 1`-th, ...); 1 =
     /// all.
     pub every: usize,
-    /// When to search by jump points ([`JumpPoints::Auto`], as every plan
-    /// does); [`JumpPoints::Off`] runs the plain search, expansion by
-    /// expansion.
-    pub jump_points: JumpPoints,
 }
 
 impl Default for RunOptions {
     fn default() -> Self {
         RunOptions {
-            dijkstra: false,
+            search: SearchOptions::default(),
             every: 1,
-            jump_points: JumpPoints::Auto,
         }
     }
 }
@@ -793,13 +793,12 @@ pub fn run_scen(scen: &Path, map: Option<&Path>, opts: RunOptions) -> Result<Sce
         None => map_path_for(scen, &queries),
     };
     let scenario = load_map(&map_path)?;
-    let mut runner = Runner::new(&scenario, opts.dijkstra).map_err(|e| Error {
+    let mut runner = Runner::new(&scenario, opts.search).map_err(|e| Error {
         file: map_path.display().to_string(),
         line: 0,
         field: None,
         message: e.to_string(),
     })?;
-    runner.set_jump_points(opts.jump_points);
     let every = opts.every.max(1);
     run_queries(
         &mut runner,

@@ -214,7 +214,7 @@ mod tests {
     use crate::model::airspace::CellId;
     use crate::rules::Rules;
     use crate::scenario::{CASE1_TOML, Scenario};
-    use crate::search::{Search, Step};
+    use crate::search::{Search, SearchOptions, Step};
 
     #[test]
     fn no_state_beyond_dmax_is_reached() {
@@ -224,7 +224,7 @@ mod tests {
         let beyond = (0..rules.grid.cell_count() as CellId).filter(|&c| rules.beyond_dmax(c));
         assert!(beyond.clone().count() > 100);
         assert!(beyond.clone().all(|c| rules.deviation(c) > dmax));
-        let mut search = Search::new(rules.clone(), false).unwrap();
+        let mut search = Search::new(rules.clone(), SearchOptions::default()).unwrap();
         while let Step::Expanded(_) = search.step() {}
         for (state, _, _) in search.reached() {
             let (cell, _, _) = search.decode(state);

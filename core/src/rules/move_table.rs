@@ -245,7 +245,9 @@ mod tests {
             let rules = Rules::for_scenario(&s);
             assert_eq!(rules.table.quantum_nmi(), 0.0, "{cell_nmi}");
             assert_eq!(rules.table.length_nmi(1.0), cell_nmi);
-            let mut search = crate::search::Search::new(rules.clone(), false).unwrap();
+            let mut search =
+                crate::search::Search::new(rules.clone(), crate::search::SearchOptions::default())
+                    .unwrap();
             let route = search.run().expect("a route on a free grid");
             assert_eq!(*route.cells.last().unwrap(), rules.goal);
         }

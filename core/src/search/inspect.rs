@@ -151,11 +151,11 @@ mod tests {
     use crate::model::airspace::CellId;
     use crate::rules::Rules;
     use crate::scenario::{CASE1_TOML, Scenario};
-    use crate::search::{Search, Step};
+    use crate::search::{Search, SearchOptions, Step};
 
     fn case1() -> Search {
         let s = Scenario::from_toml("case1.toml", CASE1_TOML).unwrap();
-        Search::new(Rules::for_scenario(&s), false).unwrap()
+        Search::new(Rules::for_scenario(&s), SearchOptions::default()).unwrap()
     }
 
     #[test]

@@ -35,7 +35,9 @@
 //!   costs stay the same ([`Rules::same_static_costs`]: after an Amax or a
 //!   separation hotkey), and starts again otherwise (a new start, as in
 //!   flight, or new rules compiled afresh).
-//! - Dijkstra's algorithm (`dijkstra`): 0.
+//! - Dijkstra's algorithm ([`Heuristic::Dijkstra`]): 0.
+//!
+//! [`Heuristic::StraightLine`] keeps the closed form for all rules.
 //!
 //! # Storage
 //! The open list is a radix heap (`crate::queue::RadixHeap`): A* with a
@@ -73,11 +75,13 @@ mod bits;
 mod inspect;
 pub mod jump;
 mod labels;
+mod options;
 mod plain;
 mod route;
 mod timed;
 
 pub use inspect::StateLabel;
+pub use options::{Heuristic, JumpPoints, SearchOptions};
 pub use route::Route;
 
 use crate::heuristic::around_obstacles::ReverseDistance;
@@ -205,27 +209,12 @@ impl std::fmt::Display for SetupError {
 
 impl std::error::Error for SetupError {}
 
-/// Whether [`Search::run`] searches by jump points where they are exact
-/// ([`Search::can_jump`]).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum JumpPoints {
-    /// Never: always the plain search, state by state.
-    Off,
-    /// Where they pay ([`crate::rules::JumpBits::pays`]): on grids open
-    /// enough that they are faster than the plain search. What every plan
-    /// does.
-    #[default]
-    Auto,
-    /// Wherever they are exact.
-    On,
-}
-
 /// An A* search, stepped one expansion at a time, with buffers that are
 /// reused by [`Search::reset`].
 pub struct Search {
     rules: Rules,
-    /// Use H = 0 (Dijkstra's algorithm) instead of the straight line.
-    dijkstra: bool,
+    /// Which H, and when `run` jumps.
+    options: SearchOptions,
     headings: usize,
     slots: usize,
     labels: Labels,
@@ -246,8 +235,6 @@ pub struct Search {
     /// the obstacle masks, and cost their lengths, exact multiples of the
     /// move table's quantum (so that the states are `CellRec`s).
     plain: bool,
-    /// Whether `run` uses jump point search where it is exact.
-    jump_points: JumpPoints,
     /// Whether this query is being searched by jump points (its parents
     /// are then jump points, and routes are filled in between them).
     jumping: bool,
@@ -260,11 +247,11 @@ pub struct Search {
 }
 
 impl Search {
-    /// A search for the query `rules`; `dijkstra` sets H = 0.
-    pub fn new(rules: Rules, dijkstra: bool) -> Result<Search, SetupError> {
+    /// A search for the query `rules`, run as `options` say.
+    pub fn new(rules: Rules, options: impl Into<SearchOptions>) -> Result<Search, SetupError> {
         let mut s = Search {
             rules: rules.clone(),
-            dijkstra,
+            options: options.into(),
             headings: 0,
             slots: 0,
             labels: Labels {
@@ -288,7 +275,6 @@ impl Search {
             record: true,
             plain: false,
             col_row: ColRow::new(rules.grid.cols),
-            jump_points: JumpPoints::Auto,
             jumping: false,
             jump_dirs: Vec::with_capacity(8),
             near: Nearby::default(),
@@ -382,11 +368,13 @@ impl Search {
             l.dial.set_span(2 * most + 4, least / 32);
         }
         self.col_row = ColRow::new(self.rules.grid.cols);
-        self.labels.to_goal = (!self.dijkstra).then(|| GoalDistance::of(&self.rules));
+        let heuristic = self.options.heuristic;
+        self.labels.to_goal =
+            (heuristic != Heuristic::Dijkstra).then(|| GoalDistance::of(&self.rules));
         // Plain costs are lengths, which the octile distance bounds well
         // (and exactly, in quanta); other costs and rules go round the
         // static obstacles.
-        let around = !self.dijkstra && !self.plain;
+        let around = heuristic == Heuristic::Best && !self.plain;
         if around && h_holds {
             self.labels.reverse.keep();
         } else if around {
@@ -412,8 +400,14 @@ impl Search {
         &self.labels.stats
     }
 
+    /// How this search runs.
+    pub fn options(&self) -> SearchOptions {
+        self.options
+    }
+
+    /// Whether H = 0 ([`Heuristic::Dijkstra`]).
     pub fn is_dijkstra(&self) -> bool {
-        self.dijkstra
+        self.options.heuristic == Heuristic::Dijkstra
     }
 
     /// Whether the search has ended (found the goal or run out of states).
@@ -559,12 +553,12 @@ impl Search {
     /// by default; the benchmarks compare the plain search and jump
     /// points).
     pub fn set_jump_points(&mut self, when: JumpPoints) {
-        self.jump_points = when;
+        self.options.jump_points = when;
     }
 
     /// When [`Search::run`] searches by jump points.
     pub fn jump_points(&self) -> JumpPoints {
-        self.jump_points
+        self.options.jump_points
     }
 
     /// Whether [`Search::run`] searches this query by jump points: where
@@ -573,7 +567,7 @@ impl Search {
     /// ([`crate::rules::JumpBits::pays`]).
     pub fn will_jump(&self) -> bool {
         self.can_jump()
-            && match self.jump_points {
+            && match self.options.jump_points {
                 JumpPoints::Off => false,
                 JumpPoints::On => true,
                 JumpPoints::Auto => self.rules.static_obstacles().jump_bits().pays(),

@@ -314,7 +314,7 @@ impl Search {
 #[cfg(test)]
 mod tests {
     use crate::rules::Rules;
-    use crate::search::{JumpPoints, Search, Step};
+    use crate::search::{Heuristic, JumpPoints, Search, SearchOptions, Step};
 
     /// Plain rules on a 40 x 40 grid of 1 nmi cells with a wall across
     /// the middle (a gap at its east end), start and goal as given.
@@ -344,7 +344,7 @@ mod tests {
         let north = walled((0, 39), (12, 39));
         let south = walled((30, 5), (32, 6));
         let fresh = |rules: &Rules| {
-            let mut s = Search::new(rules.clone(), false).unwrap();
+            let mut s = Search::new(rules.clone(), SearchOptions::default()).unwrap();
             s.set_jump_points(JumpPoints::Off);
             let route = s.run().expect("a route");
             (route.cells, route.cost, s.stats().expanded)
@@ -355,7 +355,7 @@ mod tests {
             (route.cells, route.cost, s.stats().expanded)
         };
         let (want_north, want_south) = (fresh(&north), fresh(&south));
-        let mut reused = Search::new(north.clone(), false).unwrap();
+        let mut reused = Search::new(north.clone(), SearchOptions::default()).unwrap();
         reused.set_jump_points(JumpPoints::Off);
         assert_eq!(run(&mut reused), want_north);
         let first = reused.labels.cell_generation;
@@ -419,9 +419,17 @@ mod tests {
             }
         }
         for rules in queries {
-            for dijkstra in [false, true] {
+            for heuristic in [
+                Heuristic::Best,
+                Heuristic::Dijkstra,
+                Heuristic::StraightLine,
+            ] {
+                let options = SearchOptions {
+                    heuristic,
+                    ..SearchOptions::default()
+                };
                 let search = || {
-                    let mut s = Search::new(rules.clone(), dijkstra).unwrap();
+                    let mut s = Search::new(rules.clone(), options).unwrap();
                     s.set_jump_points(JumpPoints::Off);
                     assert!(s.plain, "plain rules");
                     s
@@ -432,7 +440,7 @@ mod tests {
                 assert!(want.0.is_some(), "a route");
                 let mut stepped = search();
                 while let Step::Expanded(_) = stepped.step() {}
-                assert_eq!(outcome(&stepped), want, "stepped, dijkstra {dijkstra}");
+                assert_eq!(outcome(&stepped), want, "stepped, {heuristic:?}");
                 for k in [1, 2, 17] {
                     let mut mixed = search();
                     for _ in 0..k {
