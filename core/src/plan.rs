@@ -3,7 +3,6 @@
 //! smallest relaxation of each limit alone that gives a route.
 
 use crate::model::airspace::CellId;
-use crate::model::geometry::Vec2;
 use crate::rules::{Rules, Terms};
 use crate::search::{Route, Search, SearchOptions, SetupError, Stats};
 use std::time::{Duration, Instant};
@@ -75,14 +74,9 @@ pub fn plan(rules: &Rules, options: impl Into<SearchOptions>) -> Result<Plan, Se
     plan_with(&mut search, rules.clone())
 }
 
-/// The positions of a route's nodes, nmi.
-pub fn positions(rules: &Rules, cells: &[CellId]) -> Vec<Vec2> {
-    cells.iter().map(|&c| rules.grid.centre(c)).collect()
-}
-
 /// The closest approach of any of the query's traffic to a route.
 pub fn min_separation(rules: &Rules, route: &Route) -> Option<Separation> {
-    let pts = positions(rules, &route.cells);
+    let pts = route.waypoints(rules);
     let mut best: Option<Separation> = None;
     let mut consider = |d: f64, t: f64, cs: &str| {
         if best.as_ref().is_none_or(|b| d < b.distance_nmi) {
@@ -95,15 +89,14 @@ pub fn min_separation(rules: &Rules, route: &Route) -> Option<Separation> {
     };
     for x in rules.traffic() {
         if pts.len() == 1 {
-            if let Some(p) = x.position_at(route.times[0]) {
-                consider((p - pts[0]).norm(), route.times[0], &x.callsign);
+            let w = pts.clone().next().expect("one waypoint");
+            if let Some(p) = x.position_at(w.t_s) {
+                consider((p - w.position).norm(), w.t_s, &x.callsign);
             }
             continue;
         }
-        for i in 1..pts.len() {
-            if let Some((d, t)) =
-                x.closest_approach(pts[i - 1], route.times[i - 1], pts[i], route.times[i])
-            {
+        for (a, b) in pts.clone().zip(pts.clone().skip(1)) {
+            if let Some((d, t)) = x.closest_approach(a.position, a.t_s, b.position, b.t_s) {
                 consider(d, t, &x.callsign);
             }
         }

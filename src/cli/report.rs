@@ -2,7 +2,7 @@
 //! GeoJSON for scripts.
 
 use serde_json::{Value, json};
-use skyroute_core::plan::{Plan, Relaxations, Separation, positions};
+use skyroute_core::plan::{Plan, Relaxations, Separation};
 use skyroute_core::rules::{Rule, Rules};
 use skyroute_core::simulation::Flight;
 use std::fmt::Write;
@@ -51,8 +51,8 @@ pub fn plan_json(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
         "start": [start.x, start.y],
         "goal": [goal.x, goal.y],
         "waypoints": plan.route.as_ref().map_or(Vec::new(), |r| {
-            positions(rules, &r.cells).iter().zip(&r.times).map(|(p, t)| json!({
-                "x_nmi": p.x, "y_nmi": p.y, "t_s": round(*t, 3),
+            r.waypoints(rules).map(|w| json!({
+                "x_nmi": w.position.x, "y_nmi": w.position.y, "t_s": round(w.t_s, 3),
             })).collect()
         }),
         "cost": plan.terms.map(|t| json!({
@@ -165,11 +165,10 @@ pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
                 t.total, t.distance_nmi, t.turn_cost, t.turn_deg, t.deviation_cost
             );
             closest_line(&mut s, plan.min_separation.as_ref());
-            let pts = positions(rules, &route.cells);
             track_lines(
                 &mut s,
                 "waypoints",
-                pts.into_iter().zip(route.times.iter().copied()),
+                route.waypoints(rules).map(|w| (w.position, w.t_s)),
             );
         }
         _ => {

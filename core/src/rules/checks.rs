@@ -212,14 +212,11 @@ impl Rules {
 #[cfg(test)]
 mod tests {
     use crate::model::airspace::CellId;
-    use crate::rules::Rules;
-    use crate::scenario::{CASE1_TOML, Scenario};
     use crate::search::{Search, SearchOptions, Step};
 
     #[test]
     fn no_state_beyond_dmax_is_reached() {
-        let s = Scenario::from_toml("case1.toml", CASE1_TOML).unwrap();
-        let rules = Rules::for_scenario(&s);
+        let rules = crate::rules::case1();
         let dmax = rules.limits.dmax_nmi.expect("case 1 has a Dmax");
         let beyond = (0..rules.grid.cell_count() as CellId).filter(|&c| rules.beyond_dmax(c));
         assert!(beyond.clone().count() > 100);

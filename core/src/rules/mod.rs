@@ -292,6 +292,12 @@ impl Rules {
     }
 }
 
+/// The rules of the paper's case 1 (for tests).
+#[cfg(test)]
+pub(crate) fn case1() -> Rules {
+    Rules::for_scenario(&Scenario::from_toml("case1.toml", crate::scenario::CASE1_TOML).unwrap())
+}
+
 /// Rules for case 1 with another grid and neighbourhood (for tests).
 #[cfg(test)]
 pub(crate) fn rules_on(cols: u32, rows: u32, cell_nmi: f64, n: Neighborhood) -> Rules {

@@ -149,13 +149,10 @@ impl Search {
 #[cfg(test)]
 mod tests {
     use crate::model::airspace::CellId;
-    use crate::rules::Rules;
-    use crate::scenario::{CASE1_TOML, Scenario};
     use crate::search::{Search, SearchOptions, Step};
 
     fn case1() -> Search {
-        let s = Scenario::from_toml("case1.toml", CASE1_TOML).unwrap();
-        Search::new(Rules::for_scenario(&s), SearchOptions::default()).unwrap()
+        Search::new(crate::rules::case1(), SearchOptions::default()).unwrap()
     }
 
     #[test]

@@ -82,7 +82,7 @@ mod timed;
 
 pub use inspect::StateLabel;
 pub use options::{Heuristic, JumpPoints, SearchOptions};
-pub use route::Route;
+pub use route::{Route, Waypoint};
 
 use crate::heuristic::around_obstacles::ReverseDistance;
 use crate::heuristic::closed_form::GoalDistance;

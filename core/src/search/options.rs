@@ -71,13 +71,10 @@ impl From<bool> for SearchOptions {
 mod tests {
     use super::*;
     use crate::plan::plan;
-    use crate::rules::Rules;
-    use crate::scenario::{CASE1_TOML, Scenario};
 
     #[test]
     fn every_heuristic_finds_the_least_cost_and_the_best_expands_least() {
-        let s = Scenario::from_toml("case1.toml", CASE1_TOML).unwrap();
-        let rules = Rules::for_scenario(&s);
+        let rules = crate::rules::case1();
         assert!(!rules.is_plain());
         let run = |heuristic| {
             let options = SearchOptions {

@@ -2,6 +2,8 @@
 
 use super::{NONE, START, Search, StateId, Status};
 use crate::model::airspace::CellId;
+use crate::model::geometry::Vec2;
+use crate::rules::Rules;
 
 /// A route found: its cells and the times it reaches them.
 #[derive(Clone, Debug, PartialEq)]
@@ -11,6 +13,35 @@ pub struct Route {
     pub times: Vec<f64>,
     /// The cost the search gave it (G + A + D at the goal).
     pub cost: f64,
+}
+
+/// A node of a route: its cell, the cell's centre and the time the route
+/// reaches it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Waypoint {
+    pub cell: CellId,
+    /// The cell's centre, nmi.
+    pub position: Vec2,
+    /// Seconds.
+    pub t_s: f64,
+}
+
+impl Route {
+    /// The route's nodes in order, with their positions under `rules` (the
+    /// rules it was planned by) and times.
+    pub fn waypoints<'a>(
+        &'a self,
+        rules: &'a Rules,
+    ) -> impl ExactSizeIterator<Item = Waypoint> + Clone + 'a {
+        self.cells
+            .iter()
+            .zip(&self.times)
+            .map(|(&cell, &t_s)| Waypoint {
+                cell,
+                position: rules.grid.centre(cell),
+                t_s,
+            })
+    }
 }
 
 impl Search {
@@ -74,5 +105,31 @@ impl Search {
         };
         let cost = self.label(state).map_or(0.0, |l| l.0);
         Route { cells, times, cost }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::plan::plan;
+    use crate::search::SearchOptions;
+
+    #[test]
+    fn waypoints_are_the_cells_centres_at_the_route_times() {
+        let rules = crate::rules::case1();
+        let route = plan(&rules, SearchOptions::default())
+            .unwrap()
+            .route
+            .unwrap();
+        let w: Vec<_> = route.waypoints(&rules).collect();
+        assert_eq!(w.len(), route.cells.len());
+        assert_eq!(route.waypoints(&rules).len(), route.cells.len());
+        for (i, w) in w.iter().enumerate() {
+            assert_eq!(w.cell, route.cells[i]);
+            assert_eq!(w.position, rules.grid.centre(w.cell));
+            assert_eq!(w.t_s, route.times[i]);
+        }
+        assert_eq!((w[0].cell, w[0].t_s), (rules.start, rules.t0));
+        assert_eq!(w.last().unwrap().cell, rules.goal);
+        assert!(w.windows(2).all(|p| p[0].t_s < p[1].t_s));
     }
 }
