@@ -64,7 +64,7 @@ impl ReverseDistance {
     /// Goes on with the reverse search of the last query in a new one
     /// whose rules have the same static costs ([`Rules::same_static_costs`]):
     /// what it found holds. Only the count of expansions starts again.
-    pub fn keep(&mut self) {
+    pub(crate) fn keep(&mut self) {
         self.expanded = 0;
     }
 
@@ -117,7 +117,7 @@ impl ReverseDistance {
 
     /// H of `cell` if the reverse search has closed it, or infinite if it
     /// has closed every cell that has a way to the goal and not this one.
-    pub fn known(&self, cell: CellId) -> Option<f64> {
+    pub(crate) fn known(&self, cell: CellId) -> Option<f64> {
         let closed = self.generation << 1 | 1;
         if self.stamp.get(cell as usize) == Some(&closed) {
             return Some(self.cost[cell as usize] * MARGIN);
@@ -126,7 +126,7 @@ impl ReverseDistance {
     }
 
     /// Expansions of the reverse search in this query.
-    pub fn expanded(&self) -> u64 {
+    pub(crate) fn expanded(&self) -> u64 {
         self.expanded
     }
 

@@ -33,7 +33,7 @@ pub const OPEN_SHARE_TO_JUMP: f64 = 0.25;
 
 impl JumpBits {
     /// The free cells of `grid` given the obstacle cells of `obstacles`.
-    pub fn new(grid: &Grid, obstacles: &StaticObstacles) -> JumpBits {
+    pub(crate) fn new(grid: &Grid, obstacles: &StaticObstacles) -> JumpBits {
         let (cols, rows) = (grid.cols as usize, grid.rows as usize);
         let row_words = cols.div_ceil(64) + 2;
         let col_words = rows.div_ceil(64) + 2;
@@ -114,7 +114,7 @@ impl JumpBits {
 
     /// Whether the cell `(c, r)` is inside the grid and free.
     #[inline]
-    pub fn free(&self, c: i64, r: i64) -> bool {
+    pub(crate) fn free(&self, c: i64, r: i64) -> bool {
         c >= 0 && r >= 0 && c < self.cols && r < self.rows && {
             let x = (c + 64) as usize;
             self.by_row[(r as usize + 1) * self.row_words + x / 64] >> (x % 64) & 1 == 1

@@ -27,10 +27,10 @@ use crate::search::{START, Search, StateId};
 
 /// The grid as jump point search sees it: free and blocked cells, and the
 /// goal.
-pub struct JumpGrid<'a> {
-    pub grid: Grid,
-    pub bits: &'a JumpBits,
-    pub goal: (i64, i64),
+pub(crate) struct JumpGrid<'a> {
+    pub(crate) grid: Grid,
+    pub(crate) bits: &'a JumpBits,
+    pub(crate) goal: (i64, i64),
 }
 
 impl JumpGrid<'_> {
@@ -42,7 +42,13 @@ impl JumpGrid<'_> {
     /// The directions to jump in from `(c, r)`, reached moving `(dx, dy)`
     /// (each -1, 0 or 1; `None` at the start: every direction), pruned as
     /// the search needs them. At most 8, written into `out`.
-    pub fn directions(&self, c: i64, r: i64, from: Option<(i64, i64)>, out: &mut Vec<(i64, i64)>) {
+    pub(crate) fn directions(
+        &self,
+        c: i64,
+        r: i64,
+        from: Option<(i64, i64)>,
+        out: &mut Vec<(i64, i64)>,
+    ) {
         out.clear();
         let Some((dx, dy)) = from else {
             for (dx, dy) in [
@@ -118,7 +124,7 @@ impl JumpGrid<'_> {
 
     /// The jump point reached by going `(dx, dy)` from `(c, r)` (the first
     /// step included), if any.
-    pub fn jump(&self, c: i64, r: i64, dx: i64, dy: i64) -> Option<(i64, i64)> {
+    pub(crate) fn jump(&self, c: i64, r: i64, dx: i64, dy: i64) -> Option<(i64, i64)> {
         let (gx, gy) = self.goal;
         if dy == 0 {
             let goal = (gy == r).then_some(gx);
@@ -148,7 +154,7 @@ impl JumpGrid<'_> {
         }
     }
 
-    pub fn id(&self, c: i64, r: i64) -> CellId {
+    pub(crate) fn id(&self, c: i64, r: i64) -> CellId {
         self.grid.id(c as u32, r as u32)
     }
 }
