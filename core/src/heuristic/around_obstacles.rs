@@ -9,19 +9,18 @@
 //! ignores the deviation cost and Dmax. This H is the exact least cost of
 //! a relaxed problem (no turn limit, no turn cost, nothing that moves), so
 //! it never overestimates a route's cost ([`Rules::static_cost`]) and is
-//! consistent: a move costs at least the drop in H it makes. On the
-//! paper's case 1 the search expands 126 states with it, against 3,643
-//! with the straight line; on a 256 x 256 grid of 20 % random areas with a
-//! Dmax corridor, 17,200 against 56,076.
+//! consistent: a move costs at least the drop in H it makes. Where areas
+//! lie across the straight line (the paper's case 1, or a grid of random
+//! areas with a Dmax corridor), the search expands far fewer states with
+//! it than with the straight line.
 //!
 //! The reverse search runs from the goal towards the start over the moves
 //! reversed, with the straight line to the start as its own H, so that the
 //! first cells asked for (around the start) cost only a corridor. It stops
 //! as soon as the cell asked for is closed, and resumes when a cell not
 //! closed yet is asked for. To close a cell it closes every cell of a
-//! lower reverse F first: on that 256 x 256 grid it closes 15,077 cells
-//! for the 4,445 that the forward search reaches, about as much work as
-//! the forward search itself. A cell that it never reaches cannot reach
+//! lower reverse F first: a few times the cells that the forward search
+//! reaches, about as much work as the forward search itself. A cell that it never reaches cannot reach
 //! the goal, and its H is infinite (no route leads on from it).
 //!
 //! What it found holds for every query whose rules have the same static

@@ -23,8 +23,7 @@
 //! exact (sums of move lengths that are multiples of one power of two, see
 //! [`crate::rules::MoveTable`]), equal costs have equal bits, and the bits
 //! themselves are the best image: bucket 0 then holds one key only and
-//! needs no sorting. On the Moving AI maps that is 5-18 % faster than
-//! coarse images and a sort.
+//! needs no sorting, which is faster than coarse images and a sort.
 //!
 //! The order is exact: bucket 0 is kept sorted by the keys themselves
 //! (sorted when a redistribution fills it, and pushes of keys not above its

@@ -104,10 +104,9 @@ impl JumpBits {
     /// least [`OPEN_SHARE_TO_JUMP`] of its free cells are open (their eight
     /// neighbours free). Where fewer are, forced neighbours end most jumps
     /// within a few cells: jump points save few expansions, and each costs
-    /// several of the plain search's. On the Moving AI maps (open shares:
-    /// arena 0.85, rmtst01 0.81, brc202d 0.78, maze512-4-0 0.50,
-    /// random512-25-0 0.10) jump points are 1.2-6x faster than the plain
-    /// search on all but random512-25-0, where they are 2x slower.
+    /// several of the plain search's. On the Moving AI maps jump points beat
+    /// the plain search where most free cells are open (the city and game
+    /// maps, and the maze), and lose to it on the random map, where few are.
     pub fn pays(&self) -> bool {
         self.open_share >= OPEN_SHARE_TO_JUMP
     }

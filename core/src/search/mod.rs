@@ -28,10 +28,11 @@
 //!   distance with 8 directions, else the straight line, which every move
 //!   costs at least its drop of.
 //! - All other rules: the least cost to the goal around the static
-//!   obstacles, with Dmax and the deviation cost ([`crate::heuristic::around_obstacles`]),
-//!   which drops only the turns and what moves. On the paper's case 1 the
-//!   search expands 126 states with it instead of 3,643 with the straight
-//!   line. Its reverse search goes on from query to query while the static
+//!   obstacles, with Dmax and the deviation cost
+//!   ([`crate::heuristic::around_obstacles`]), which drops only the turns
+//!   and what moves: where an area lies across the straight line, the
+//!   search expands far fewer states with it than with the straight line
+//!   ([`Heuristic::StraightLine`]). Its reverse search goes on from query to query while the static
 //!   costs stay the same ([`Rules::same_static_costs`]: after an Amax or a
 //!   separation hotkey), and starts again otherwise (a new start, as in
 //!   flight, or new rules compiled afresh).

@@ -223,8 +223,8 @@ impl PlainLabels<'_> {
     /// are written and pushed, in the same order as one by one. The loop
     /// over the free moves and the branch on each one's verdict mispredict
     /// (their counts and outcomes are the data's); this way only the loop
-    /// over the kept ones does: 1.4-1.6 fewer mispredicted branches an
-    /// expansion on the Moving AI maps, for 40-105 more instructions.
+    /// over the kept ones does: fewer mispredicted branches an expansion,
+    /// for a few more instructions.
     #[inline(always)]
     pub(super) fn relax_all_eight(
         &mut self,
