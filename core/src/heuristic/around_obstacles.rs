@@ -25,7 +25,7 @@
 //!
 //! What it found holds for every query whose rules have the same static
 //! costs ([`Rules::same_static_costs`]), so a search goes on with it
-//! ([`ReverseDistance::keep`]) rather than start again.
+//! (`ReverseDistance::keep`) rather than start again.
 
 use crate::model::airspace::CellId;
 use crate::model::geometry::v2;

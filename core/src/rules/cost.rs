@@ -78,7 +78,7 @@ impl Rules {
     /// What a move of `length_nmi` that turns `turn_deg` and ends
     /// `deviation_nmi` from the reference route costs: G + A + D.
     #[inline(always)]
-    pub(super) fn move_cost(&self, length_nmi: f64, turn_deg: f64, deviation_nmi: f64) -> MoveCost {
+    pub fn move_cost(&self, length_nmi: f64, turn_deg: f64, deviation_nmi: f64) -> MoveCost {
         let cost = length_nmi
             + self.cost.turn_weight * turn_deg
             + self.deviation_cost(length_nmi, deviation_nmi);
