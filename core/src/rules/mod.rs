@@ -14,6 +14,13 @@
 //!
 //! Its cost is `length + turn_weight * turn_deg + deviation_weight * length *
 //! deviation(end node)`, all in nmi-equivalents.
+//!
+//! Here: [`Rules`], the query (gates, start time, limits and weights) on
+//! its compiled airspace; the checks of a move ([`Rules::check`], [`Leg`]); the
+//! cost model ([`cost`]); the moves laid on the grid ([`MoveTable`]); the
+//! static obstacles compiled per grid ([`StaticObstacles`]) and the bitmap
+//! jump points read ([`JumpBits`]); the time slots and what moves near a
+//! move ([`TimeSlots`], [`Nearby`]).
 
 mod checks;
 pub mod cost;
