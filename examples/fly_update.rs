@@ -5,13 +5,14 @@
 //! `cargo run --release --example fly_update`
 
 use skyroute_core::scenario::Scenario;
+use skyroute_core::search::SearchOptions;
 use skyroute_core::simulation::fly;
 
 const UPDATE_TOML: &str = include_str!("../scenarios/update.toml");
 
 fn main() -> Result<(), skyroute_core::error::Error> {
     let scenario = Scenario::from_toml("update.toml", UPDATE_TOML)?;
-    let flight = fly(&scenario, false)?;
+    let flight = fly(&scenario, SearchOptions::default())?;
     println!("{}", scenario.name);
     for r in &flight.replans {
         let cost = r

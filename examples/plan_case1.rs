@@ -4,26 +4,26 @@
 //!
 //! `cargo run --release --example plan_case1`
 
-use skyroute_core::plan::{plan, positions};
+use skyroute_core::plan::plan;
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::{CASE1_TOML, Scenario};
+use skyroute_core::search::SearchOptions;
 
 fn main() -> Result<(), skyroute_core::error::Error> {
     let scenario = Scenario::from_toml("case1.toml", CASE1_TOML)?;
     let rules = Rules::for_scenario(&scenario);
-    let p = plan(&rules, false)?;
+    let p = plan(&rules, SearchOptions::default())?;
     let Some(route) = &p.route else {
         println!("{}: no route", scenario.name);
         return Ok(());
     };
     println!("{}", scenario.name);
     println!("waypoint      x nmi    y nmi      t s");
-    for (i, (pos, t)) in positions(&rules, &route.cells)
-        .iter()
-        .zip(&route.times)
-        .enumerate()
-    {
-        println!("{i:8} {:10.2} {:8.2} {:8.1}", pos.x, pos.y, t);
+    for (i, w) in route.waypoints(&rules).enumerate() {
+        println!(
+            "{i:8} {:10.2} {:8.2} {:8.1}",
+            w.position.x, w.position.y, w.t_s
+        );
     }
     let t = p.terms.expect("a route has its terms");
     println!(

@@ -5,13 +5,13 @@
 
 use skyroute_core::rules::{Rule, Rules};
 use skyroute_core::scenario::{CASE1_TOML, Scenario};
-use skyroute_core::search::{Outcome, Search, Step};
+use skyroute_core::search::{Outcome, Search, SearchOptions, Step};
 
 fn main() -> Result<(), skyroute_core::error::Error> {
     let scenario = Scenario::from_toml("case1.toml", CASE1_TOML)?;
     let rules = Rules::for_scenario(&scenario);
     let grid = rules.grid;
-    let mut search = Search::new(rules, false)?;
+    let mut search = Search::new(rules, SearchOptions::default())?;
     let mut n = 0;
     loop {
         match search.step() {
@@ -40,7 +40,7 @@ fn main() -> Result<(), skyroute_core::error::Error> {
                         "expansion {n}: cell ({col}, {row}) at t = {:.1} s, cost so far {:.2}, H {:.2}; \
                          {opened} moves opened, rejected: [{}]",
                         e.t,
-                        e.g,
+                        e.cost_so_far,
                         e.h,
                         rejected.join(", ")
                     );

@@ -62,6 +62,7 @@ pub mod load;
 pub mod model;
 pub mod movingai;
 pub mod plan;
+mod queue;
 pub mod random;
 pub mod rules;
 pub mod scenario;

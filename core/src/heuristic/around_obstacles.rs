@@ -9,29 +9,28 @@
 //! ignores the deviation cost and Dmax. This H is the exact least cost of
 //! a relaxed problem (no turn limit, no turn cost, nothing that moves), so
 //! it never overestimates a route's cost ([`Rules::static_cost`]) and is
-//! consistent: a move costs at least the drop in H it makes. On the
-//! paper's case 1 the search expands 126 states with it, against 3,643
-//! with the straight line; on a 256 x 256 grid of 20 % random areas with a
-//! Dmax corridor, 17,200 against 56,076.
+//! consistent: a move costs at least the drop in H it makes. Where areas
+//! lie across the straight line (the paper's case 1, or a grid of random
+//! areas with a Dmax corridor), the search expands far fewer states with
+//! it than with the straight line.
 //!
 //! The reverse search runs from the goal towards the start over the moves
 //! reversed, with the straight line to the start as its own H, so that the
 //! first cells asked for (around the start) cost only a corridor. It stops
 //! as soon as the cell asked for is closed, and resumes when a cell not
 //! closed yet is asked for. To close a cell it closes every cell of a
-//! lower reverse F first: on that 256 x 256 grid it closes 15,077 cells
-//! for the 4,445 that the forward search reaches, about as much work as
-//! the forward search itself. A cell that it never reaches cannot reach
+//! lower reverse F first: a few times the cells that the forward search
+//! reaches, about as much work as the forward search itself. A cell that it never reaches cannot reach
 //! the goal, and its H is infinite (no route leads on from it).
 //!
 //! What it found holds for every query whose rules have the same static
 //! costs ([`Rules::same_static_costs`]), so a search goes on with it
-//! ([`ReverseDistance::keep`]) rather than start again.
+//! (`ReverseDistance::keep`) rather than start again.
 
 use crate::model::airspace::CellId;
 use crate::model::geometry::v2;
+use crate::queue::RadixHeap;
 use crate::rules::Rules;
-use crate::search::queue::RadixHeap;
 
 /// What H gives up to the rounding of sums: the reverse search adds the
 /// same costs in another order than the forward search does. 1e-10 of a
@@ -64,7 +63,7 @@ impl ReverseDistance {
     /// Goes on with the reverse search of the last query in a new one
     /// whose rules have the same static costs ([`Rules::same_static_costs`]):
     /// what it found holds. Only the count of expansions starts again.
-    pub fn keep(&mut self) {
+    pub(crate) fn keep(&mut self) {
         self.expanded = 0;
     }
 
@@ -117,7 +116,7 @@ impl ReverseDistance {
 
     /// H of `cell` if the reverse search has closed it, or infinite if it
     /// has closed every cell that has a way to the goal and not this one.
-    pub fn known(&self, cell: CellId) -> Option<f64> {
+    pub(crate) fn known(&self, cell: CellId) -> Option<f64> {
         let closed = self.generation << 1 | 1;
         if self.stamp.get(cell as usize) == Some(&closed) {
             return Some(self.cost[cell as usize] * MARGIN);
@@ -126,7 +125,7 @@ impl ReverseDistance {
     }
 
     /// Expansions of the reverse search in this query.
-    pub fn expanded(&self) -> u64 {
+    pub(crate) fn expanded(&self) -> u64 {
         self.expanded
     }
 
