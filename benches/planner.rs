@@ -30,7 +30,7 @@ use skyroute_core::heuristic::around_obstacles::ReverseDistance;
 use skyroute_core::movingai::{self, Query, Runner};
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
-use skyroute_core::search::{JumpPoints, Search};
+use skyroute_core::search::{JumpPoints, Search, SearchOptions};
 use std::cell::{Cell, RefCell};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -167,7 +167,7 @@ fn movingai_bench(c: &mut Criterion, map: &str, every: usize) {
         .step_by(every)
         .filter(|q| !q.expects_no_path())
         .collect();
-    let mut runner = Runner::new(&scenario, false).expect("runner");
+    let mut runner = Runner::new(&scenario, SearchOptions::default()).expect("runner");
     let grid = MaiGrid::of(&runner);
     // All three must give the optimal lengths.
     let mut theirs = 0u64;
@@ -322,7 +322,7 @@ fn headings_all(c: &mut Criterion) {
     for (n, seed) in [(256u32, 1u64), (1024, 2)] {
         let s = headings_scenario(n, seed);
         let rules = Rules::for_scenario(&s);
-        let mut search = Search::new(rules.clone(), false).expect("search");
+        let mut search = Search::new(rules.clone(), SearchOptions::default()).expect("search");
         let ours = search.run().expect("a route");
         let our_exp = search.stats().expanded;
         let reverse = RefCell::new(ReverseDistance::new());
@@ -400,7 +400,7 @@ fn traffic_all(c: &mut Criterion) {
     let case1 = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).unwrap();
     for (name, s) in [("traffic/case1", case1), ("traffic/20-aircraft", crowded())] {
         let rules = Rules::for_scenario(&s);
-        let mut search = Search::new(rules.clone(), false).expect("search");
+        let mut search = Search::new(rules.clone(), SearchOptions::default()).expect("search");
         assert!(search.run().is_some(), "{name} has a route");
         let exp = search.stats().expanded;
         let t = median(21, || {

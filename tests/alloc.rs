@@ -10,6 +10,7 @@
 
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::{CASE1_TOML, Scenario};
+use skyroute_core::search::SearchOptions;
 use skyroute_core::search::{JumpPoints, Search, Step};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -60,7 +61,7 @@ fn replanning_allocates_nothing_once_the_buffers_exist() {
     let mut tighter = case1.clone();
     tighter.limits.amax_deg = 30.0;
     let queries = [Rules::for_scenario(&case1), Rules::for_scenario(&tighter)];
-    let mut search = Search::new(queries[0].clone(), false).unwrap();
+    let mut search = Search::new(queries[0].clone(), SearchOptions::default()).unwrap();
     // The first round sizes the buffers.
     let mut first = Vec::with_capacity(2);
     let mut again = Vec::with_capacity(2);
@@ -105,7 +106,7 @@ fn plans_allocate_only_their_routes_once_the_buffers_exist() {
     let s = Scenario::from_toml("cells", &text).unwrap();
     let rules = Rules::for_scenario(&s);
     for jump in [true, false] {
-        let mut search = Search::new(rules.clone(), false).unwrap();
+        let mut search = Search::new(rules.clone(), SearchOptions::default()).unwrap();
         search.set_jump_points(if jump {
             JumpPoints::On
         } else {

@@ -24,11 +24,11 @@
 //! Plan the paper's case 1 (embedded in the crate) and check the route keeps
 //! its separation from the crossing traffic:
 //! ```
-//! use skyroute_core::{plan::plan, rules::Rules, scenario::{Scenario, CASE1_TOML}};
+//! use skyroute_core::{plan::plan, rules::Rules, scenario::{Scenario, CASE1_TOML}, search::SearchOptions};
 //!
 //! let scenario = Scenario::from_toml("case1.toml", CASE1_TOML).unwrap();
 //! let rules = Rules::for_scenario(&scenario);
-//! let p = plan(&rules, false).unwrap(); // `true` for Dijkstra (H = 0)
+//! let p = plan(&rules, SearchOptions::default()).unwrap();
 //! let route = p.route.expect("case 1 has a route");
 //! assert_eq!(route.cells[0], rules.start);
 //! assert_eq!(*route.cells.last().unwrap(), rules.goal);
@@ -40,10 +40,10 @@
 //!
 //! The same route, one expansion at a time:
 //! ```
-//! use skyroute_core::{rules::Rules, scenario::{Scenario, CASE1_TOML}, search::{Search, Step}};
+//! use skyroute_core::{rules::Rules, scenario::{Scenario, CASE1_TOML}, search::{Search, SearchOptions, Step}};
 //!
 //! let rules = Rules::for_scenario(&Scenario::from_toml("case1", CASE1_TOML).unwrap());
-//! let mut search = Search::new(rules, false).unwrap();
+//! let mut search = Search::new(rules, SearchOptions::default()).unwrap();
 //! let mut steps = 0;
 //! loop {
 //!     match search.step() {

@@ -81,7 +81,7 @@ pub fn plan_with(search: &mut Search, rules: Rules) -> Result<Plan, SetupError> 
 
 /// Plans the query `rules`, searching as `options` say.
 /// Fails only when the state space is too large for the search.
-pub fn plan(rules: &Rules, options: impl Into<SearchOptions>) -> Result<Plan, SetupError> {
+pub fn plan(rules: &Rules, options: SearchOptions) -> Result<Plan, SetupError> {
     let mut search = Search::new(rules.clone(), options)?;
     plan_with(&mut search, rules.clone())
 }
@@ -141,10 +141,7 @@ pub struct Relaxations {
 /// routes of a tighter one; where time is kept in the states this holds for
 /// routes, not exactly for the search's state space, so the values are the
 /// smallest found by the search over the candidates.
-pub fn relaxations(
-    rules: &Rules,
-    options: impl Into<SearchOptions>,
-) -> Result<Relaxations, SetupError> {
+pub fn relaxations(rules: &Rules, options: SearchOptions) -> Result<Relaxations, SetupError> {
     let mut search = Search::new(rules.clone(), options)?;
     let mut feasible = |r: Rules| -> Result<bool, SetupError> {
         search.reset(r)?;

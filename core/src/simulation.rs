@@ -95,7 +95,7 @@ pub struct Simulator {
 impl Simulator {
     /// Plans the scenario (with its limits as they are) at t = 0.
     /// Fails only when the state space is too large for the search.
-    pub fn new(s: &Scenario, options: impl Into<SearchOptions>) -> Result<Simulator, SetupError> {
+    pub fn new(s: &Scenario, options: SearchOptions) -> Result<Simulator, SetupError> {
         let rules = Rules::for_scenario(s);
         let mut search = Search::new(rules.clone(), options)?;
         let first = plan_with(&mut search, rules.clone())?;
@@ -277,7 +277,7 @@ impl Simulator {
 
 /// Flies the scenario: plans at t = 0, then replans at each update.
 /// Fails only when the state space is too large for the search.
-pub fn fly(s: &Scenario, options: impl Into<SearchOptions>) -> Result<Flight, SetupError> {
+pub fn fly(s: &Scenario, options: SearchOptions) -> Result<Flight, SetupError> {
     let mut sim = Simulator::new(s, options)?;
     sim.advance(f64::INFINITY)?;
     Ok(sim.flight())

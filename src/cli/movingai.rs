@@ -2,7 +2,7 @@
 //! planner and compare every length with the optimal one.
 
 use skyroute_core::movingai::{RunOptions, run_scen};
-use skyroute_core::search::{JumpPoints, SearchOptions};
+use skyroute_core::search::{Heuristic, JumpPoints, SearchOptions};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -106,7 +106,7 @@ pub fn run_cli(args: &MovingAiArgs) -> ExitCode {
             );
         }
     }
-    let algo = match (run.dijkstra, run.jump_points) {
+    let algo = match (run.heuristic == Heuristic::Dijkstra, run.jump_points) {
         (false, true) => "A* by jump points",
         (false, false) => "A*",
         (true, true) => "Dijkstra by jump points",

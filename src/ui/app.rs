@@ -8,7 +8,7 @@ use skyroute_core::model::geometry::Vec2;
 use skyroute_core::plan::{Plan, Relaxations, relaxations};
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
-use skyroute_core::search::{JumpPoints, Outcome, Search, Step};
+use skyroute_core::search::{JumpPoints, Outcome, Search, SearchOptions, Step};
 use skyroute_core::simulation::Simulator;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -133,7 +133,7 @@ impl App {
     /// A new app on a scenario, planned at once.
     pub fn new(scenario: Scenario, source: Option<PathBuf>) -> Result<App, Error> {
         let rules = Rules::for_scenario(&scenario);
-        let mut search = Search::new(rules.clone(), false)?;
+        let mut search = Search::new(rules.clone(), SearchOptions::default())?;
         // The map shows what a step shows: every state A* expands.
         search.set_jump_points(JumpPoints::Off);
         let n = scenario.grid.cell_count();
@@ -201,7 +201,7 @@ impl App {
         let plan = Plan::of_search(&self.search, t.elapsed());
         let relax = match plan.route {
             Some(_) => None,
-            None => relaxations(&self.rules, false).ok(),
+            None => relaxations(&self.rules, SearchOptions::default()).ok(),
         };
         let old = std::mem::replace(&mut self.plan, PlanView { plan, relax });
         if old.plan.stats.expanded > 0 {

@@ -5,6 +5,7 @@
 use skyroute_core::plan::{Plan, plan, relaxations};
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
+use skyroute_core::search::SearchOptions;
 use skyroute_core::simulation::fly;
 use std::path::Path;
 
@@ -16,7 +17,7 @@ fn load(name: &str) -> Scenario {
 }
 
 fn plan_of(s: &Scenario) -> Plan {
-    plan(&Rules::for_scenario(s), false).expect("search set-up")
+    plan(&Rules::for_scenario(s), SearchOptions::default()).expect("search set-up")
 }
 
 fn cost(p: &Plan) -> f64 {
@@ -130,10 +131,10 @@ fn crossing_intruder_binds_between_waypoints() {
 fn no_route_says_why_and_what_would_help() {
     let s = load("no_route.toml");
     let rules = Rules::for_scenario(&s);
-    let p = plan(&rules, false).unwrap();
+    let p = plan(&rules, SearchOptions::default()).unwrap();
     assert!(!p.found());
     assert!(p.stats.rejected_by(skyroute_core::rules::Rule::Dmax) > 0);
-    let r = relaxations(&rules, false).unwrap();
+    let r = relaxations(&rules, SearchOptions::default()).unwrap();
     let d = r
         .dmax_nmi
         .expect("a looser Dmax helps")
@@ -151,7 +152,7 @@ fn no_route_says_why_and_what_would_help() {
 #[test]
 fn fly_replans_on_the_update_and_keeps_separation() {
     let s = load("update.toml");
-    let f = fly(&s, false).unwrap();
+    let f = fly(&s, SearchOptions::default()).unwrap();
     assert!(f.arrived);
     assert_eq!(f.replans.len(), 2, "{:?}", f.replans);
     let r = &f.replans[1];

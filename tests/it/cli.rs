@@ -1,5 +1,6 @@
 //! The command line as a user runs it: exit codes, output formats, errors.
 
+use skyroute_core::search::SearchOptions;
 use std::process::{Command, Output};
 
 fn skyroute(args: &[&str]) -> Output {
@@ -222,8 +223,11 @@ fn random_is_reproducible_and_plannable() {
     assert_eq!(s.restricted.len(), 6);
     assert_eq!(s.weather.len(), 2);
     assert_eq!(s.traffic.len(), 3);
-    let p =
-        skyroute_core::plan::plan(&skyroute_core::rules::Rules::for_scenario(&s), false).unwrap();
+    let p = skyroute_core::plan::plan(
+        &skyroute_core::rules::Rules::for_scenario(&s),
+        SearchOptions::default(),
+    )
+    .unwrap();
     assert!(p.found());
 }
 

@@ -6,6 +6,7 @@ use crate::support::proptest_config;
 use proptest::prelude::*;
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
+use skyroute_core::search::SearchOptions;
 use skyroute_core::search::{JumpPoints, Search};
 
 fn scenario(
@@ -58,9 +59,9 @@ fn same_as_plain(
         return Err(TestCaseError::reject("a gate on a blocked cell"));
     };
     let rules = Rules::for_scenario(&sc);
-    let mut plain = Search::new(rules.clone(), false).unwrap();
+    let mut plain = Search::new(rules.clone(), SearchOptions::default()).unwrap();
     plain.set_jump_points(JumpPoints::Off);
-    let mut jumping = Search::new(rules.clone(), false).unwrap();
+    let mut jumping = Search::new(rules.clone(), SearchOptions::default()).unwrap();
     jumping.set_jump_points(JumpPoints::On);
     prop_assert!(jumping.will_jump());
     let a = plain.run();
@@ -129,7 +130,7 @@ proptest! {
 #[test]
 fn jumping_is_off_where_it_would_not_be_exact() {
     let case1 = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).unwrap();
-    let search = Search::new(Rules::for_scenario(&case1), false).unwrap();
+    let search = Search::new(Rules::for_scenario(&case1), SearchOptions::default()).unwrap();
     assert!(!search.can_jump(), "16 directions, headings, traffic");
     let mut s = case1.clone();
     s.search.neighborhood = skyroute_core::model::moves::Neighborhood::N8;
@@ -141,7 +142,7 @@ fn jumping_is_off_where_it_would_not_be_exact() {
     s.weather.clear();
     // Still a rectangle and a polygon: shapes, not cells.
     assert!(
-        !Search::new(Rules::for_scenario(&s), false)
+        !Search::new(Rules::for_scenario(&s), SearchOptions::default())
             .unwrap()
             .can_jump()
     );
@@ -152,7 +153,7 @@ fn plans_jump_only_where_enough_cells_are_open() {
     // A cell is open when it and its eight neighbours are free (the grid's
     // edge is not): an empty 10 x 10 grid has its 8 x 8 inner cells open.
     let empty = scenario(10, 10, &[false; 100], (0, 0), (9, 9)).unwrap();
-    let search = Search::new(Rules::for_scenario(&empty), false).unwrap();
+    let search = Search::new(Rules::for_scenario(&empty), SearchOptions::default()).unwrap();
     let bits = search.rules().static_obstacles().jump_bits();
     assert_eq!(bits.open_share(), 0.64);
     assert!(bits.pays() && search.will_jump());
@@ -160,7 +161,7 @@ fn plans_jump_only_where_enough_cells_are_open() {
     // free cell has a blocked neighbour, or the edge; none is open.
     let dotted: Vec<bool> = (0..100).map(|i| i % 3 == 1 && i / 10 % 3 == 1).collect();
     let sc = scenario(10, 10, &dotted, (0, 0), (9, 9)).unwrap();
-    let mut search = Search::new(Rules::for_scenario(&sc), false).unwrap();
+    let mut search = Search::new(Rules::for_scenario(&sc), SearchOptions::default()).unwrap();
     let share = search.rules().static_obstacles().jump_bits().open_share();
     assert_eq!(share, 0.0);
     assert!(share < skyroute_core::search::jump::OPEN_SHARE_TO_JUMP);

@@ -9,7 +9,14 @@ use skyroute_core::movingai::{
     Query, RunOptions, Runner, ScenRun, load_map, load_scen, run_queries, run_scen,
 };
 use skyroute_core::search::JumpPoints;
+use skyroute_core::search::{Heuristic, SearchOptions};
 use std::path::{Path, PathBuf};
+
+/// A* state by state, without jump points.
+const PLAIN: SearchOptions = SearchOptions {
+    heuristic: Heuristic::Best,
+    jump_points: JumpPoints::Off,
+};
 
 fn data() -> PathBuf {
     let d = crate::support::movingai_data();
@@ -24,17 +31,16 @@ fn data() -> PathBuf {
 /// Runs the queries of `name` that `keep` keeps by jump point search (on
 /// every map, also where plans search state by state); fails listing
 /// every mismatch.
-fn check(name: &str, dijkstra: bool, keep: impl Fn(usize, &Query) -> bool) -> ScenRun {
-    check_with(name, dijkstra, true, keep)
+fn check(name: &str, heuristic: Heuristic, keep: impl Fn(usize, &Query) -> bool) -> ScenRun {
+    let options = SearchOptions {
+        heuristic,
+        jump_points: JumpPoints::On,
+    };
+    check_with(name, options, keep)
 }
 
-/// [`check`], with jump point search allowed or not (`jump_points`).
-fn check_with(
-    name: &str,
-    dijkstra: bool,
-    jump_points: bool,
-    keep: impl Fn(usize, &Query) -> bool,
-) -> ScenRun {
+/// [`check`], searching as `options` say.
+fn check_with(name: &str, options: SearchOptions, keep: impl Fn(usize, &Query) -> bool) -> ScenRun {
     let dir = data();
     let map = load_map(&dir.join(format!("{name}.map"))).unwrap();
     let scen = dir.join(format!("{name}.map.scen"));
@@ -46,15 +52,18 @@ fn check_with(
         .map(|(_, q)| q)
         .collect();
     assert!(!chosen.is_empty(), "{name}: no query chosen");
-    let mut runner = Runner::new(&map, dijkstra).unwrap();
-    runner.set_jump_points(if jump_points {
-        JumpPoints::On
-    } else {
-        JumpPoints::Off
-    });
+    let mut runner = Runner::new(&map, options).unwrap();
     let run = run_queries(&mut runner, &scen.display().to_string(), chosen).unwrap();
-    let algo = if dijkstra { "Dijkstra" } else { "A*" };
-    let by = if jump_points { " by jump points" } else { "" };
+    let algo = if options.heuristic == Heuristic::Dijkstra {
+        "Dijkstra"
+    } else {
+        "A*"
+    };
+    let by = if options.jump_points == JumpPoints::On {
+        " by jump points"
+    } else {
+        ""
+    };
     println!("{name} ({algo}{by}): {}", run.summary);
     assert_eq!(
         run.summary.mismatches,
@@ -69,13 +78,13 @@ fn check_with(
 
 #[test]
 fn arena_every_query_is_optimal() {
-    let run = check("arena", false, |_, _| true);
+    let run = check("arena", Heuristic::Best, |_, _| true);
     assert_eq!(run.summary.queries, 160);
 }
 
 #[test]
 fn rmtst01_every_query_is_optimal_and_no_path_means_no_route() {
-    let run = check("rmtst01", false, |_, _| true);
+    let run = check("rmtst01", Heuristic::Best, |_, _| true);
     assert_eq!(run.summary.queries, 470);
     let no_path: Vec<usize> = run
         .results
@@ -89,7 +98,7 @@ fn rmtst01_every_query_is_optimal_and_no_path_means_no_route() {
 
 #[test]
 fn random512_every_query_is_optimal() {
-    let run = check("random512-25-0", false, |_, _| true);
+    let run = check("random512-25-0", Heuristic::Best, |_, _| true);
     assert_eq!(run.summary.queries, 100);
 }
 
@@ -97,7 +106,7 @@ fn random512_every_query_is_optimal() {
 /// them, or every [`big_map_every`]th.
 fn check_big_map(name: &str, total: usize) {
     let every = big_map_every();
-    let run = check(name, false, |i, _| i % every == 0);
+    let run = check(name, Heuristic::Best, |i, _| i % every == 0);
     assert_eq!(run.summary.queries, total.div_ceil(every), "{name}");
     let listed = load_scen(&data().join(format!("{name}.map.scen"))).unwrap();
     assert_eq!(listed.len(), total, "{name}: queries in the file");
@@ -126,7 +135,7 @@ fn plans_jump_on_every_map_but_the_cluttered_one() {
         ("maze512-4-0", true),
     ] {
         let map = load_map(&data().join(format!("{name}.map"))).unwrap();
-        let runner = Runner::new(&map, false).unwrap();
+        let runner = Runner::new(&map, SearchOptions::default()).unwrap();
         let share = runner
             .search()
             .rules()
@@ -148,19 +157,19 @@ fn plans_jump_on_every_map_but_the_cluttered_one() {
 #[test]
 fn plain_search_samples_are_optimal() {
     let (random, brc) = if full_tier() { (1, 10) } else { (10, 50) };
-    check_with("random512-25-0", false, false, |i, _| i % random == 0);
-    check_with("brc202d", false, false, |i, _| i % brc == 0);
+    check_with("random512-25-0", PLAIN, |i, _| i % random == 0);
+    check_with("brc202d", PLAIN, |i, _| i % brc == 0);
     let queries = load_scen(&data().join("maze512-4-0.map.scen")).unwrap();
     let last = queries.iter().map(|q| q.bucket).max().unwrap();
-    let run = check_with("maze512-4-0", false, false, |_, q| q.bucket == last);
+    let run = check_with("maze512-4-0", PLAIN, |_, q| q.bucket == last);
     assert_eq!(run.summary.queries, 10);
 }
 
 #[test]
 fn dijkstra_gives_the_same_lengths_on_arena() {
-    let astar = check("arena", false, |_, _| true);
-    let dijkstra = check("arena", true, |_, _| true);
-    assert!(dijkstra.dijkstra);
+    let astar = check("arena", Heuristic::Best, |_, _| true);
+    let dijkstra = check("arena", Heuristic::Dijkstra, |_, _| true);
+    assert_eq!(dijkstra.heuristic, Heuristic::Dijkstra);
     for (a, d) in astar.results.iter().zip(&dijkstra.results) {
         let (la, ld) = (a.length.unwrap(), d.length.unwrap());
         // Exact sums (see `MoveTable`): one least length, to the bit.

@@ -27,6 +27,7 @@ use skyroute_core::model::airspace::CellId;
 use skyroute_core::plan::{Plan, plan};
 use skyroute_core::rules::{Rule, Rules};
 use skyroute_core::scenario::Scenario;
+use skyroute_core::search::{Heuristic, SearchOptions};
 use skyroute_core::search::{Outcome, Search, Step};
 
 const COST_TOL: f64 = 1e-6;
@@ -37,8 +38,12 @@ fn load(spec: &Spec) -> Option<(String, Scenario)> {
     Some((text, s))
 }
 
-fn run(s: &Scenario, dijkstra: bool) -> Plan {
-    plan(&Rules::for_scenario(s), dijkstra).expect("small state space")
+fn run(s: &Scenario, heuristic: Heuristic) -> Plan {
+    let options = SearchOptions {
+        heuristic,
+        ..SearchOptions::default()
+    };
+    plan(&Rules::for_scenario(s), options).expect("small state space")
 }
 
 /// The route of a plan, if any, passes the checker, and the figures agree.
@@ -115,8 +120,8 @@ proptest! {
     fn static_routes_pass_the_checker(spec in static_spec()) {
         let Some((text, s)) = load(&spec) else { return Err(TestCaseError::reject("does not load")) };
         let ck = Checker::new(&s);
-        assert_route_valid(&ck, &run(&s, false), &text, "A*")?;
-        assert_route_valid(&ck, &run(&s, true), &text, "Dijkstra")?;
+        assert_route_valid(&ck, &run(&s, Heuristic::Best), &text, "A*")?;
+        assert_route_valid(&ck, &run(&s, Heuristic::Dijkstra), &text, "Dijkstra")?;
     }
 
     /// Static scenarios: the planner's cost is the exhaustive optimum, and it
@@ -126,8 +131,8 @@ proptest! {
         let Some((text, s)) = load(&spec) else { return Err(TestCaseError::reject("does not load")) };
         let ck = Checker::new(&s);
         let best = bellman_ford(&ck);
-        let astar = run(&s, false);
-        let dijkstra = run(&s, true);
+        let astar = run(&s, Heuristic::Best);
+        let dijkstra = run(&s, Heuristic::Dijkstra);
         prop_assert!(
             costs_equal(cost_of(&astar), best),
             "A* cost {:?} (route {:?}) != Bellman-Ford optimum {:?}\nscenario:\n{text}",
@@ -151,8 +156,8 @@ proptest! {
         let Some((text, s)) = load(&spec) else { return Err(TestCaseError::reject("does not load")) };
         let ck = Checker::new(&s);
         prop_assert!(ck.timed());
-        assert_route_valid(&ck, &run(&s, false), &text, "A*")?;
-        assert_route_valid(&ck, &run(&s, true), &text, "Dijkstra")?;
+        assert_route_valid(&ck, &run(&s, Heuristic::Best), &text, "A*")?;
+        assert_route_valid(&ck, &run(&s, Heuristic::Dijkstra), &text, "Dijkstra")?;
     }
 
     /// Dynamic scenarios: the planner's cost equals a naive Dijkstra's over
@@ -174,8 +179,8 @@ proptest! {
             prop_assert!(c.ok(), "reference route breaks rules: {:?}", c.violations);
             prop_assert!((c.cost - r.cost).abs() <= COST_TOL);
         }
-        let astar = run(&s, false);
-        let dijkstra = run(&s, true);
+        let astar = run(&s, Heuristic::Best);
+        let dijkstra = run(&s, Heuristic::Dijkstra);
         prop_assert!(
             costs_equal(cost_of(&dijkstra), ref_cost),
             "Dijkstra-mode cost {:?} (route {:?}) != naive Dijkstra {:?} (route {:?})\nscenario:\n{text}",
@@ -207,7 +212,7 @@ fn assert_move_verdicts(s: &Scenario, text: &str) -> Result<(), TestCaseError> {
     let ck = Checker::new(s);
     let rules = Rules::for_scenario(s);
     let dirs: Vec<(i32, i32)> = rules.moves.moves.iter().map(|m| (m.dx, m.dy)).collect();
-    let mut search = Search::new(rules, false).expect("small state space");
+    let mut search = Search::new(rules, SearchOptions::default()).expect("small state space");
     let mut steps = 0;
     while let Step::Expanded(e) = search.step() {
         steps += 1;
@@ -321,7 +326,10 @@ velocity_kt = [0.0, -216.80381807538544]"#,
         quantum_nmi: rules.table.quantum_nmi(),
     };
     let reference = naive_dijkstra(&ck, slots).expect("a route");
-    let planned = plan(&rules, false).expect("fits").route.expect("a route");
+    let planned = plan(&rules, SearchOptions::default())
+        .expect("fits")
+        .route
+        .expect("a route");
     assert!(
         (reference.cost - planned.cost).abs() <= COST_TOL,
         "reference {} {:?} vs planner {} {:?}",
@@ -369,7 +377,7 @@ fn checker_catches_a_cut_corner_of_a_restricted_cell() {
         let c = ck.check_route(&ids(&s, &[(0, 0), (0, 1), (1, 1)]));
         assert!(c.ok(), "{area}: {:?}", c.violations);
         // The planner agrees: it goes round (cost 2 + deviation terms).
-        let p = run(&s, false);
+        let p = run(&s, Heuristic::Best);
         let r = p.route.expect("a route round the corner");
         assert_eq!(r.cells.len(), 3, "{area}");
         assert!(ck.check_route(&r.cells).ok());
@@ -527,7 +535,7 @@ fn planner_checks_separation_when_start_is_goal() {
     assert_eq!(ck.start, ck.goal);
     let c = ck.check_route(&[ck.start]);
     assert!(c.has(Broken::Separation, None), "{:?}", c.violations);
-    let p = run(&s, false);
+    let p = run(&s, Heuristic::Best);
     assert!(
         p.route.is_none(),
         "the planner returns {:?}, 0.5 nmi from the traffic at t = 0 (limit 1 nmi)",
@@ -551,7 +559,7 @@ fn planner_checks_a_one_point_track() {
     // aircraft is then.
     let only = ids(&s, &[(0, 0), (1, 0), (2, 0)]);
     assert!(ck.check_route(&only).has(Broken::Separation, Some(0)));
-    let p = run(&s, false);
+    let p = run(&s, Heuristic::Best);
     assert!(
         p.route.is_none(),
         "the planner returns {:?} through the one-point track",

@@ -7,6 +7,7 @@
 
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
+use skyroute_core::search::{Heuristic, SearchOptions};
 use skyroute_core::search::{JumpPoints, Search, Step};
 
 struct Rng(u64);
@@ -100,11 +101,16 @@ fn outcome(s: &Search) -> Out {
     )
 }
 
-fn fresh(rules: &Rules, dijkstra: bool, jp: JumpPoints) -> Search {
-    let mut s = Search::new(rules.clone(), dijkstra).unwrap();
-    s.set_jump_points(jp);
-    s
+fn fresh(rules: &Rules, heuristic: Heuristic, jump_points: JumpPoints) -> Search {
+    let options = SearchOptions {
+        heuristic,
+        jump_points,
+    };
+    Search::new(rules.clone(), options).unwrap()
 }
+
+/// A* with the best H, and Dijkstra.
+const HEURISTICS: [Heuristic; 2] = [Heuristic::Best, Heuristic::Dijkstra];
 
 #[test]
 fn a_reused_search_answers_as_a_fresh_one_and_as_stepping_it() {
@@ -132,7 +138,7 @@ fn a_reused_search_answers_as_a_fresh_one_and_as_stepping_it() {
     };
     let first = rules_of(tiny, &mut rng).unwrap();
     // One reused search for A*, one for Dijkstra.
-    let mut reused = [false, true].map(|dijkstra| fresh(&first, dijkstra, JumpPoints::Off));
+    let mut reused = HEURISTICS.map(|h| fresh(&first, h, JumpPoints::Off));
     let mut plain_queries = 0;
     let mut skipped = 0;
     for i in 0..800 {
@@ -152,24 +158,24 @@ fn a_reused_search_answers_as_a_fresh_one_and_as_stepping_it() {
             continue;
         };
         let mut costs = [None, None];
-        for (d, dijkstra) in [false, true].into_iter().enumerate() {
+        for (d, heuristic) in HEURISTICS.into_iter().enumerate() {
             let r = &mut reused[d];
             r.reset(rules.clone()).unwrap();
             r.run();
             let want = outcome(r);
-            let mut f = fresh(&rules, dijkstra, JumpPoints::Off);
+            let mut f = fresh(&rules, heuristic, JumpPoints::Off);
             f.run();
             assert_eq!(
                 outcome(&f),
                 want,
-                "fresh vs reused, query {i} {q:?} dijkstra {dijkstra}"
+                "fresh vs reused, query {i} {q:?} {heuristic:?}"
             );
-            let mut st = fresh(&rules, dijkstra, JumpPoints::Off);
+            let mut st = fresh(&rules, heuristic, JumpPoints::Off);
             while let Step::Expanded(_) = st.step() {}
             assert_eq!(
                 outcome(&st),
                 want,
-                "stepped vs run, query {i} {q:?} dijkstra {dijkstra}"
+                "stepped vs run, query {i} {q:?} {heuristic:?}"
             );
             let k = rng.next() % 20;
             r.reset(rules.clone()).unwrap();
@@ -179,7 +185,7 @@ fn a_reused_search_answers_as_a_fresh_one_and_as_stepping_it() {
             r.run();
             assert_eq!(outcome(r), want, "{k} steps then run, query {i} {q:?}");
             // open_len after done is consistent with a fresh one
-            let mut a = fresh(&rules, dijkstra, JumpPoints::Auto);
+            let mut a = fresh(&rules, heuristic, JumpPoints::Auto);
             let ra = a.run();
             assert_eq!(
                 ra.map(|r| r.cost),
@@ -204,7 +210,7 @@ fn a_reused_search_answers_as_a_fresh_one_and_as_stepping_it() {
 /// The plan of `rules` by a fresh search: route cells, cost bits and
 /// expansions.
 fn plan_of(rules: &Rules) -> (Option<(Vec<u32>, u64)>, u64) {
-    let mut search = Search::new(rules.clone(), false).expect("fits");
+    let mut search = Search::new(rules.clone(), SearchOptions::default()).expect("fits");
     let route = search.run().map(|r| (r.cells, r.cost.to_bits()));
     (route, search.stats().expanded)
 }
@@ -304,7 +310,7 @@ fn a_search_keeps_h_only_while_the_static_costs_are_the_same() {
         }),
     ];
     let known = Rules::for_scenario(&base);
-    let mut reused = Search::new(known.clone(), false).expect("fits");
+    let mut reused = Search::new(known.clone(), SearchOptions::default()).expect("fits");
     for (kept, changes) in [(true, &keeps[..]), (false, &afresh[..])] {
         for (name, change) in changes {
             reused.reset(known.clone()).unwrap();
@@ -315,7 +321,7 @@ fn a_search_keeps_h_only_while_the_static_costs_are_the_same() {
             assert_eq!(rules.same_static_costs(&known), kept, "{name}");
             reused.reset(rules.clone()).unwrap();
             let route = reused.run().map(|r| (r.cells, r.cost.to_bits()));
-            let mut f = Search::new(rules.clone(), false).expect("fits");
+            let mut f = Search::new(rules.clone(), SearchOptions::default()).expect("fits");
             let want = f.run().map(|r| (r.cells, r.cost.to_bits()));
             assert_eq!(route, want, "{name}: the plan of a fresh search");
             assert_eq!(

@@ -17,6 +17,7 @@ use crate::support::proptest_config;
 use proptest::prelude::*;
 use skyroute_core::error::Error;
 use skyroute_core::scenario::{CASE1_TOML, Scenario};
+use skyroute_core::search::SearchOptions;
 
 /// A small valid scenario: a 10 x 10 grid of 2 nmi cells, start at the
 /// south-west corner cell, goal at the north-east one.
@@ -681,7 +682,7 @@ fn start_equal_to_goal_is_a_zero_length_route() {
     let s = load(&with("goal = [19.0, 19.0]", "goal = [1.0, 1.0]"));
     assert_eq!(s.aircraft.start, s.aircraft.goal);
     let rules = skyroute_core::rules::Rules::for_scenario(&s);
-    let plan = skyroute_core::plan::plan(&rules, false).expect("a small grid");
+    let plan = skyroute_core::plan::plan(&rules, SearchOptions::default()).expect("a small grid");
     let route = plan.route.expect("a route");
     assert_eq!(route.cells.len(), 1);
     assert_eq!(route.cost, 0.0);

@@ -11,6 +11,7 @@ use skyroute::ui::render::{buffer_text, render};
 use skyroute::ui::theme::{ColorMode, Layer, Look, RESTRICTED_RGB, ROUTE_RGB, WEATHER_RGB};
 use skyroute::ui::{Action, Dir, Effect, dispatch, save_atomic, update};
 use skyroute_core::scenario::Scenario;
+use skyroute_core::search::SearchOptions;
 use std::path::{Path, PathBuf};
 
 fn path(name: &str) -> PathBuf {
@@ -192,7 +193,7 @@ fn a_scenario_loaded_is_compiled_afresh_where_it_differs() {
     });
     update(&mut a, Action::Loaded(Ok(Box::new(s))));
     let rules = skyroute_core::rules::Rules::for_scenario(a.scenario());
-    let fresh = skyroute_core::plan::plan(&rules, false).expect("plans");
+    let fresh = skyroute_core::plan::plan(&rules, SearchOptions::default()).expect("plans");
     assert_eq!(
         a.plan().plan.route.as_ref().map(|r| &r.cells),
         fresh.route.as_ref().map(|r| &r.cells)
@@ -298,7 +299,7 @@ fn amax_change_replans_and_keeps_a_ghost() {
     // The same planner as the command line.
     let p = skyroute_core::plan::plan(
         &skyroute_core::rules::Rules::for_scenario(a.scenario()),
-        false,
+        SearchOptions::default(),
     )
     .unwrap();
     assert_eq!(

@@ -8,7 +8,7 @@ use crate::error::Error;
 use crate::model::airspace::Grid;
 use crate::rules::Rules;
 use crate::scenario::Scenario;
-use crate::search::{JumpPoints, Search, SearchOptions, SetupError};
+use crate::search::{Heuristic, JumpPoints, Search, SearchOptions, SetupError};
 use std::fmt;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -81,10 +81,7 @@ impl Runner {
     /// Fails when the map's state space is too large for the search.
     ///
     /// [`parse_map`]: super::parse_map
-    pub fn new(
-        scenario: &Scenario,
-        options: impl Into<SearchOptions>,
-    ) -> Result<Runner, SetupError> {
+    pub fn new(scenario: &Scenario, options: SearchOptions) -> Result<Runner, SetupError> {
         let rules = Rules::for_scenario(scenario);
         let search = Search::new(rules.clone(), options)?;
         Ok(Runner { rules, search })
@@ -219,8 +216,8 @@ impl fmt::Display for Summary {
 pub struct ScenRun {
     /// The scenario file, as named in reports.
     pub scen: String,
-    /// Whether the queries were run with H = 0.
-    pub dijkstra: bool,
+    /// The H the queries were run with.
+    pub heuristic: Heuristic,
     /// Whether the queries were searched by jump points (a query where
     /// they find no route is searched again state by state, for the counts
     /// of rejected moves).
@@ -271,7 +268,7 @@ pub fn run_queries<'a>(
     }
     Ok(ScenRun {
         scen: scen.to_string(),
-        dijkstra: runner.is_dijkstra(),
+        heuristic: runner.search().options().heuristic,
         jump_points: runner.search().will_jump(),
         results,
         summary,
@@ -351,7 +348,7 @@ mod tests {
     #[test]
     fn a_diagonal_may_not_cut_a_corner() {
         let s = parse_map("t.map", MAP).unwrap();
-        let mut r = Runner::new(&s, false).unwrap();
+        let mut r = Runner::new(&s, SearchOptions::default()).unwrap();
         let q = |sx, sy, gx, gy| Query {
             line: 2,
             bucket: 0,

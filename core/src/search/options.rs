@@ -54,19 +54,6 @@ impl SearchOptions {
     }
 }
 
-/// The options of a former flag, `dijkstra`: `false` is the default
-/// options, `true` [`SearchOptions::dijkstra`]. (For callers not yet
-/// written with the options, such as the crate's example.)
-impl From<bool> for SearchOptions {
-    fn from(dijkstra: bool) -> SearchOptions {
-        if dijkstra {
-            SearchOptions::dijkstra()
-        } else {
-            SearchOptions::default()
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -94,12 +81,5 @@ mod tests {
             assert!((cost - best.0).abs() < 1e-9, "{cost} against {}", best.0);
         }
         assert!(best.1 < straight.1 && straight.1 < dijkstra.1);
-    }
-
-    #[test]
-    fn the_former_flag_maps_to_the_options() {
-        assert_eq!(SearchOptions::from(false), SearchOptions::default());
-        assert_eq!(SearchOptions::from(true).heuristic, Heuristic::Dijkstra);
-        assert_eq!(SearchOptions::from(true).jump_points, JumpPoints::Auto);
     }
 }

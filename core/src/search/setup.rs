@@ -30,10 +30,10 @@ impl std::error::Error for SetupError {}
 
 impl Search {
     /// A search for the query `rules`, run as `options` say.
-    pub fn new(rules: Rules, options: impl Into<SearchOptions>) -> Result<Search, SetupError> {
+    pub fn new(rules: Rules, options: SearchOptions) -> Result<Search, SetupError> {
         let mut s = Search {
             rules: rules.clone(),
-            options: options.into(),
+            options,
             headings: 0,
             slots: 0,
             labels: Labels {

@@ -3,6 +3,7 @@
 //! forecast update; the replans go to the event log.
 
 use crate::ui::app::{App, Playback};
+use skyroute_core::search::SearchOptions;
 use skyroute_core::simulation::Simulator;
 use std::time::Duration;
 
@@ -50,7 +51,7 @@ pub(super) fn tick(app: &mut App, dt: Duration) {
 /// The playback, started (paused at t = 0) if there is none.
 fn ensure_playback(app: &mut App) -> Option<&mut Playback> {
     if app.playback.is_none() {
-        match Simulator::new(&app.scenario, false) {
+        match Simulator::new(&app.scenario, SearchOptions::default()) {
             Ok(sim) => {
                 if !sim.has_route() {
                     app.message = Some("no route to fly".into());
