@@ -1,6 +1,5 @@
 //! The library's one error type.
 
-use crate::search::SetupError;
 use std::path::PathBuf;
 
 /// Everything that can go wrong in the library. Each variant's message says
@@ -84,4 +83,20 @@ fn place_line(line: usize) -> String {
     } else {
         String::new()
     }
+}
+
+/// A query the search cannot be set up for.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SetupError {
+    /// More states (cells x headings x time slots) than a search may hold.
+    #[error(
+        "the state space has {states} states, more than the {max} a search may hold: use fewer move directions, fewer time slots or a coarser grid"
+    )]
+    TooManyStates {
+        /// The states the query needs.
+        states: usize,
+        /// The most a search may hold.
+        max: usize,
+    },
 }

@@ -1,30 +1,39 @@
-//! skyroute: safe, fuel-efficient routes for a civil airplane across a gridded
-//! airspace, by the constrained A* of Xie and Zhong, "Path planning for civil
-//! airplanes based on A*" (NTU ATMRI), and beyond.
+//! skyroute-core: safe, fuel-efficient routes for a civil airplane across
+//! a gridded airspace, by the constrained A* of Xie and Zhong, "Path
+//! planning for civil airplanes based on A*" (NTU ATMRI), and beyond.
 //!
-//! This is the planning library, with no terminal or command-line
-//! dependency; the `skyroute` binary builds its terminal UI and commands on
-//! it. Its modules:
+//! The planning library of skyroute, with no terminal or command-line
+//! dependency (the `skyroute` program builds its terminal UI and commands
+//! on it). A route's cost is F = G + H + A + D: distance, an admissible
+//! estimate of the cost to go, turning and deviation from the reference
+//! route ([`rules::cost`] is where the formula lives), under the hard
+//! limits Amax (the largest turn), Dmax (the largest distance from the
+//! reference route) and the separation minimum from other aircraft at every
+//! instant.
+//!
+//! What a user needs is re-exported here; the modules, by layer:
 //! - [`model`]: points, shapes and exact segment and closest-approach tests
 //!   ([`model::geometry`]); the grid, static areas, weather and traffic
 //!   ([`model::airspace`]); the 8/16/32 move directions and their cell
 //!   footprints ([`model::moves`]);
-//! - [`scenario`]: the TOML scenario format and its validation;
-//! - [`rules`]: the rules a move must obey and the cost of a route;
-//! - [`search`]: the A* stepper over (cell, heading, time slot) states;
-//!   its open lists ([`search::queue`]) and jump point search for the plain
-//!   8-direction case ([`search::jump`]);
-//! - [`heuristic`]: H around the static obstacles, by a reverse resumable A*;
+//! - [`scenario`]: the TOML scenario format, its validation and a builder;
+//! - [`rules`]: the rules a move must obey and the cost model;
+//! - [`heuristic`]: H in closed form, and around the static obstacles by a
+//!   reverse resumable A*;
+//! - [`search`]: the A* stepper over (cell, heading, time slot) states, with
+//!   jump point search for the plain 8-direction case;
 //! - [`plan`]: one-shot planning and why there is no route;
 //! - [`simulation`]: flying a route and replanning on forecast updates;
 //! - [`random`]: seeded random scenarios;
-//! - [`movingai`]: the Moving AI Lab benchmark formats and a runner.
+//! - [`movingai`]: the Moving AI Lab benchmark formats and a runner;
+//! - [`load`]: opening a scenario file of either format;
+//! - [`error`]: the library's one error type, [`Error`].
 //!
 //! # Example
 //! Plan the paper's case 1 (embedded in the crate) and check the route keeps
 //! its separation from the crossing traffic:
 //! ```
-//! use skyroute_core::{plan::plan, rules::Rules, scenario::{Scenario, CASE1_TOML}, search::SearchOptions};
+//! use skyroute_core::{CASE1_TOML, Rules, Scenario, SearchOptions, plan};
 //!
 //! let scenario = Scenario::from_toml("case1.toml", CASE1_TOML).unwrap();
 //! let rules = Rules::for_scenario(&scenario);
@@ -40,7 +49,7 @@
 //!
 //! The same route, one expansion at a time:
 //! ```
-//! use skyroute_core::{rules::Rules, scenario::{Scenario, CASE1_TOML}, search::{Search, SearchOptions, Step}};
+//! use skyroute_core::{CASE1_TOML, Rules, Scenario, Search, SearchOptions, Step};
 //!
 //! let rules = Rules::for_scenario(&Scenario::from_toml("case1", CASE1_TOML).unwrap());
 //! let mut search = Search::new(rules, SearchOptions::default()).unwrap();
@@ -56,7 +65,10 @@
 //! assert!(search.route().is_some());
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod error;
+mod file;
 pub mod heuristic;
 pub mod load;
 pub mod model;
@@ -68,3 +80,19 @@ pub mod rules;
 pub mod scenario;
 pub mod search;
 pub mod simulation;
+
+pub use error::{Error, Result};
+pub use load::open;
+pub use model::airspace::{Area, AreaKind, CellId, Grid, Motion, Traffic, Weather};
+pub use model::geometry::{Shape, Vec2, v2};
+pub use model::moves::Neighborhood;
+pub use plan::{Plan, Relaxations, Separation, plan, plan_with, relaxations};
+pub use random::{RandomSpec, random_scenario};
+pub use rules::{Rule, Rules, Terms};
+pub use scenario::{
+    Aircraft, CASE1_TOML, CostWeights, Limits, Scenario, ScenarioBuilder, SearchSettings, Update,
+};
+pub use search::{
+    Expansion, Heuristic, JumpPoints, Outcome, Route, Search, SearchOptions, Stats, Step, Waypoint,
+};
+pub use simulation::{Flight, Replan, Simulator, fly};

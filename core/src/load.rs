@@ -15,11 +15,3 @@ pub fn open(path: &Path) -> Result<Scenario, Error> {
         Scenario::load(path)
     }
 }
-
-/// Reads a file whole; the error names it.
-pub(crate) fn read(path: &Path) -> Result<Vec<u8>, Error> {
-    std::fs::read(path).map_err(|source| Error::Read {
-        path: path.to_path_buf(),
-        source,
-    })
-}

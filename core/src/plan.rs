@@ -2,9 +2,10 @@
 //! and, when there is no route, why: the moves each rule rejected and the
 //! smallest relaxation of each limit alone that gives a route.
 
+use crate::error::Error;
 use crate::model::airspace::CellId;
 use crate::rules::{Rules, Terms};
-use crate::search::{Route, Search, SearchOptions, SetupError, Stats};
+use crate::search::{Route, Search, SearchOptions, Stats};
 use std::time::{Duration, Instant};
 
 /// The closest another aircraft came.
@@ -72,7 +73,7 @@ impl Plan {
 
 /// Plans the query `rules` with a reusable search (its buffers are kept).
 /// Fails only when the state space is too large for the search.
-pub fn plan_with(search: &mut Search, rules: Rules) -> Result<Plan, SetupError> {
+pub fn plan_with(search: &mut Search, rules: Rules) -> Result<Plan, Error> {
     let t = Instant::now();
     search.reset(rules)?;
     search.run();
@@ -81,7 +82,7 @@ pub fn plan_with(search: &mut Search, rules: Rules) -> Result<Plan, SetupError> 
 
 /// Plans the query `rules`, searching as `options` say.
 /// Fails only when the state space is too large for the search.
-pub fn plan(rules: &Rules, options: SearchOptions) -> Result<Plan, SetupError> {
+pub fn plan(rules: &Rules, options: SearchOptions) -> Result<Plan, Error> {
     let mut search = Search::new(rules.clone(), options)?;
     plan_with(&mut search, rules.clone())
 }
@@ -141,9 +142,9 @@ pub struct Relaxations {
 /// routes of a tighter one; where time is kept in the states this holds for
 /// routes, not exactly for the search's state space, so the values are the
 /// smallest found by the search over the candidates.
-pub fn relaxations(rules: &Rules, options: SearchOptions) -> Result<Relaxations, SetupError> {
+pub fn relaxations(rules: &Rules, options: SearchOptions) -> Result<Relaxations, Error> {
     let mut search = Search::new(rules.clone(), options)?;
-    let mut feasible = |r: Rules| -> Result<bool, SetupError> {
+    let mut feasible = |r: Rules| -> Result<bool, Error> {
         search.reset(r)?;
         Ok(search.run().is_some())
     };

@@ -9,12 +9,13 @@
 //! scenario's gates. If no route exists under the new forecast, it keeps the
 //! route it has and the flight report says so.
 
+use crate::error::Error;
 use crate::model::airspace::{CellId, Traffic, Weather};
 use crate::model::geometry::{TOUCH_EPS, Vec2, heading_deg};
 use crate::plan::{Separation, plan_with};
 use crate::rules::Rules;
 use crate::scenario::{Scenario, Update};
-use crate::search::{Search, SearchOptions, SetupError};
+use crate::search::{Search, SearchOptions};
 use std::time::Duration;
 
 /// One planning event of a flight.
@@ -95,7 +96,7 @@ pub struct Simulator {
 impl Simulator {
     /// Plans the scenario (with its limits as they are) at t = 0.
     /// Fails only when the state space is too large for the search.
-    pub fn new(s: &Scenario, options: SearchOptions) -> Result<Simulator, SetupError> {
+    pub fn new(s: &Scenario, options: SearchOptions) -> Result<Simulator, Error> {
         let rules = Rules::for_scenario(s);
         let mut search = Search::new(rules.clone(), options)?;
         let first = plan_with(&mut search, rules.clone())?;
@@ -194,7 +195,7 @@ impl Simulator {
     /// `t` in seconds. Nothing is replanned when the initial plan found no
     /// route, nor for an update that comes at or after the arrival. Fails
     /// only when the state space is too large for the search.
-    pub fn advance(&mut self, t: f64) -> Result<&[Replan], SetupError> {
+    pub fn advance(&mut self, t: f64) -> Result<&[Replan], Error> {
         let before = self.replans.len();
         while self.found {
             let Some(u) = self.scenario.updates.get(self.next_update) else {
@@ -211,7 +212,7 @@ impl Simulator {
         Ok(&self.replans[before..])
     }
 
-    fn apply(&mut self, u: &Update) -> Result<(), SetupError> {
+    fn apply(&mut self, u: &Update) -> Result<(), Error> {
         let mut e = self.epochs.last().expect("one epoch at least").clone();
         e.from_s = u.at_s;
         if let Some(w) = &u.weather {
@@ -277,7 +278,7 @@ impl Simulator {
 
 /// Flies the scenario: plans at t = 0, then replans at each update.
 /// Fails only when the state space is too large for the search.
-pub fn fly(s: &Scenario, options: SearchOptions) -> Result<Flight, SetupError> {
+pub fn fly(s: &Scenario, options: SearchOptions) -> Result<Flight, Error> {
     let mut sim = Simulator::new(s, options)?;
     sim.advance(f64::INFINITY)?;
     Ok(sim.flight())

@@ -158,7 +158,7 @@ fn usage_error(msg: String) -> ExitCode {
 fn ui_error(e: Error) -> ExitCode {
     eprintln!("skyroute: {e}");
     match e {
-        Error::Keys { .. } | Error::Setup(_) => ExitCode::from(2),
+        Error::Keys { .. } | Error::Core(_) => ExitCode::from(2),
         Error::Terminal(_) => ExitCode::from(1),
     }
 }

@@ -24,6 +24,7 @@ mod cases;
 mod cli;
 mod e2e_tmux;
 mod jump;
+mod layout;
 mod movingai;
 mod properties;
 mod reuse;

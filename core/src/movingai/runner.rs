@@ -8,7 +8,7 @@ use crate::error::Error;
 use crate::model::airspace::Grid;
 use crate::rules::Rules;
 use crate::scenario::Scenario;
-use crate::search::{Heuristic, JumpPoints, Search, SearchOptions, SetupError};
+use crate::search::{Heuristic, JumpPoints, Search, SearchOptions};
 use std::fmt;
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -81,7 +81,7 @@ impl Runner {
     /// Fails when the map's state space is too large for the search.
     ///
     /// [`parse_map`]: super::parse_map
-    pub fn new(scenario: &Scenario, options: SearchOptions) -> Result<Runner, SetupError> {
+    pub fn new(scenario: &Scenario, options: SearchOptions) -> Result<Runner, Error> {
         let rules = Rules::for_scenario(scenario);
         let search = Search::new(rules.clone(), options)?;
         Ok(Runner { rules, search })

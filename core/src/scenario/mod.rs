@@ -147,7 +147,7 @@ impl Scenario {
     /// Fails with [`Error::Read`] when it cannot be read, else with
     /// [`Error::Scenario`] saying where and what was expected.
     pub fn load(path: &Path) -> Result<Scenario, Error> {
-        let bytes = crate::load::read(path)?;
+        let bytes = crate::file::read(path)?;
         Scenario::from_bytes(&path.display().to_string(), &bytes)
     }
 

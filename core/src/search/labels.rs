@@ -1,7 +1,6 @@
 //! The labels of one query's states: the state records (16 bytes, or 8 for
 //! the cells of a plain search), the open lists, H and the counts.
 
-use super::plain::PlainLabels;
 use super::{Expansion, Outcome, StateId, Stats};
 use crate::heuristic::around_obstacles::ReverseDistance;
 use crate::heuristic::closed_form::GoalDistance;
@@ -136,20 +135,6 @@ impl Labels {
         last.h = self.h(rules, (c as i64, r as i64));
         last.t = t;
         last.successors.clear();
-    }
-
-    /// The parts of the labels that a plain expansion writes, borrowed
-    /// apart so that its loop keeps them in registers (through `&mut self`
-    /// they would be read again after every push).
-    #[inline(always)]
-    pub(super) fn plain(&mut self) -> PlainLabels<'_> {
-        PlainLabels {
-            cells: &mut self.cells,
-            open: &mut self.dial,
-            generation: self.cell_generation,
-            to_goal: self.to_goal,
-            stats: &mut self.stats,
-        }
     }
 
     /// Counts a state just put on the open list, and says how.

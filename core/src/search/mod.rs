@@ -82,10 +82,10 @@ mod route;
 mod setup;
 mod timed;
 
+pub use crate::error::SetupError;
 pub use inspect::StateLabel;
 pub use options::{Heuristic, JumpPoints, SearchOptions};
 pub use route::{Route, Waypoint};
-pub use setup::SetupError;
 
 use crate::model::airspace::CellId;
 use crate::rules::{MAX_MOVES, Nearby, Rule, Rules};

@@ -3,7 +3,7 @@
 //! arithmetic is in whole quanta of the move table.
 
 use super::bits::{ColRow, bits, ones};
-use super::labels::CellRec;
+use super::labels::{CellRec, Labels};
 use super::{Outcome, START, Search, StateId, Stats, Status, Successor};
 use crate::heuristic::closed_form::GoalDistance;
 use crate::model::airspace::CellId;
@@ -17,6 +17,22 @@ pub(super) struct PlainLabels<'a> {
     pub(super) generation: u64,
     pub(super) to_goal: Option<GoalDistance>,
     pub(super) stats: &'a mut Stats,
+}
+
+impl Labels {
+    /// The parts of the labels that a plain expansion writes, borrowed
+    /// apart so that its loop keeps them in registers (through `&mut self`
+    /// they would be read again after every push).
+    #[inline(always)]
+    pub(super) fn plain(&mut self) -> PlainLabels<'_> {
+        PlainLabels {
+            cells: &mut self.cells,
+            open: &mut self.dial,
+            generation: self.cell_generation,
+            to_goal: self.to_goal,
+            stats: &mut self.stats,
+        }
+    }
 }
 
 /// What a plain expansion reads besides the labels: the moves, the static

@@ -4,33 +4,15 @@
 use super::bits::ColRow;
 use super::labels::{CellRec, Labels, Rec};
 use super::{Expansion, Heuristic, MAX_STATES, Search, SearchOptions, Stats, Status};
+use crate::error::{Error, SetupError};
 use crate::heuristic::around_obstacles::ReverseDistance;
 use crate::heuristic::closed_form::GoalDistance;
 use crate::queue::{DialQueue, RadixHeap};
 use crate::rules::{MAX_MOVES, Nearby, Rules};
 
-/// The search could not be set up.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum SetupError {
-    TooManyStates { states: usize, max: usize },
-}
-
-impl std::fmt::Display for SetupError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            SetupError::TooManyStates { states, max } => write!(
-                f,
-                "the state space has {states} states, more than the {max} a search may hold: use fewer move directions, fewer time slots or a coarser grid"
-            ),
-        }
-    }
-}
-
-impl std::error::Error for SetupError {}
-
 impl Search {
     /// A search for the query `rules`, run as `options` say.
-    pub fn new(rules: Rules, options: SearchOptions) -> Result<Search, SetupError> {
+    pub fn new(rules: Rules, options: SearchOptions) -> Result<Search, Error> {
         let mut s = Search {
             rules: rules.clone(),
             options,
@@ -68,7 +50,7 @@ impl Search {
 
     /// The number of states a query needs (cells x headings x slots), or
     /// why it cannot be searched; [`Search::reset`] checks this first.
-    pub fn states_needed(rules: &Rules) -> Result<(usize, usize, usize), SetupError> {
+    pub fn states_needed(rules: &Rules) -> Result<(usize, usize, usize), Error> {
         let headings = if rules.heading_matters() {
             rules.moves.len()
         } else {
@@ -80,13 +62,14 @@ impl Search {
             return Err(SetupError::TooManyStates {
                 states,
                 max: MAX_STATES,
-            });
+            }
+            .into());
         }
         Ok((states, headings, slots))
     }
 
     /// Starts a new query, keeping the buffers when they are big enough.
-    pub fn reset(&mut self, rules: Rules) -> Result<(), SetupError> {
+    pub fn reset(&mut self, rules: Rules) -> Result<(), Error> {
         let (states, headings, slots) = Search::states_needed(&rules)?;
         let timed = rules.time.is_some();
         // H around the obstacles holds while the static costs are the same.
