@@ -56,6 +56,9 @@ pub struct ReverseDistance {
 }
 
 impl ReverseDistance {
+    /// An empty reverse search, with no buffers: [`ReverseDistance::reset`]
+    /// must come before [`ReverseDistance::at`], which panics on a cell
+    /// outside its buffers.
     pub fn new() -> ReverseDistance {
         ReverseDistance::default()
     }

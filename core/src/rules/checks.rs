@@ -12,11 +12,19 @@ use crate::model::geometry::{Vec2, point_segment_distance};
 /// [`StaticObstacles::masks`].
 #[derive(Clone, Copy, Debug)]
 pub struct Leg {
+    /// The leaving cell's [`StaticObstacles::masks`]: bit `dir` for a static
+    /// area, bit `32 + dir` for static weather.
     pub masks: u64,
+    /// The move's direction, an index into `Rules::moves.moves`.
     pub dir: usize,
+    /// The centre of the cell the move leaves, nmi.
     pub a: Vec2,
+    /// When the move leaves `a`, seconds.
     pub t: f64,
+    /// The centre of the move's target cell, nmi.
     pub b: Vec2,
+    /// When the move reaches `b`, seconds: `t` plus the move table's length
+    /// over the speed, or `t` itself where nothing moves.
     pub tb: f64,
 }
 

@@ -24,7 +24,11 @@ use crate::model::airspace::CellId;
 /// What a move costs, when it is allowed: its G + A + D.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MoveCost {
+    /// G: the move's length as the move table has it (rounded up to a
+    /// multiple of its quantum), nmi.
     pub length_nmi: f64,
+    /// The turn the move makes, degrees, `0..=180`, as
+    /// [`Rules::turn_judged`] has it (0 where headings do not matter).
     pub turn_deg: f64,
     /// Deviation of the end node from the reference route, nmi.
     pub deviation_nmi: f64,

@@ -49,14 +49,26 @@ pub const LIMIT_EPS: f64 = 1e-9;
 /// Why a move was rejected.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Rule {
+    /// The turn from the incoming direction, or from the initial heading at
+    /// the start, is above Amax ([`Limits::amax_deg`]).
     Amax,
+    /// The move's end node lies farther than Dmax from the reference route
+    /// ([`Limits::dmax_nmi`]).
     Dmax,
+    /// The move touches a static area.
     Restricted,
+    /// The move touches weather grown by its margin: static weather, or
+    /// moving weather where it is at the moment each point is flown (for a
+    /// route of no moves, weather over the start at `t0`).
     Weather,
+    /// Another aircraft comes closer than [`Limits::separation_nmi`] at some
+    /// instant of the move (for a route of no moves, at the start at `t0`).
     Separation,
 }
 
 impl Rule {
+    /// Every rule, in the order [`Rules::check`] applies them; `rule as usize`
+    /// is its index here and in [`crate::search::Stats::rejected`].
     pub const ALL: [Rule; 5] = [
         Rule::Amax,
         Rule::Dmax,
@@ -78,6 +90,8 @@ impl Rule {
         v
     }
 
+    /// The rule's name in lower case (`"amax"`, `"dmax"`, `"restricted"`,
+    /// `"weather"`, `"separation"`), as reports print it.
     pub fn as_str(self) -> &'static str {
         match self {
             Rule::Amax => "amax",
@@ -92,8 +106,14 @@ impl Rule {
 /// The rules and cost of one planning query.
 #[derive(Clone, Debug)]
 pub struct Rules {
+    /// The grid: cells `[col, row]`, row 0 southernmost, `CellId = row *
+    /// cols + col`.
     pub grid: Grid,
+    /// The move directions of the scenario's neighbourhood, clockwise from
+    /// north: a direction `dir` is an index into `moves.moves`.
     pub moves: Arc<Moves>,
+    /// The moves laid on `grid`: cell id steps, and lengths rounded up to a
+    /// multiple of the table's quantum.
     pub table: Arc<MoveTable>,
     obstacles: Arc<StaticObstacles>,
     /// Weather that moves (static weather is compiled into the obstacles),
@@ -102,14 +122,22 @@ pub struct Rules {
     /// Other aircraft, with the bounds that cull their tests
     /// ([`Traffic::may_come_within`]).
     traffic: Arc<[(Traffic, TrafficBound)]>,
+    /// The hard limits: Amax, Dmax and the separation.
     pub limits: Limits,
+    /// The weights of the turn cost A and the deviation cost D.
     pub cost: CostWeights,
     /// The airplane's speed, nmi per second.
     speed_nmi_s: f64,
     /// Where this query starts: cell, time and the heading flown into it.
     pub start: CellId,
+    /// The time at `start`, seconds: 0 at the start gate, or when the
+    /// airplane reaches `start` where the simulation replans in flight.
     pub t0: f64,
+    /// The heading flown into `start`, degrees, 0 = north, clockwise, in
+    /// `[0, 360)`; it limits and costs the first turn. `None`: the first move
+    /// may take any direction, at no turn cost.
     pub initial_heading_deg: Option<f64>,
+    /// The cell of the end gate, where every route ends.
     pub goal: CellId,
     /// The reference route, between the scenario's snapped gates.
     pub reference: (Vec2, Vec2),
@@ -225,6 +253,8 @@ impl Rules {
         }
     }
 
+    /// The static areas and static weather, compiled for this grid and
+    /// neighbourhood.
     pub fn static_obstacles(&self) -> &StaticObstacles {
         &self.obstacles
     }

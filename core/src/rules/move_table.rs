@@ -11,7 +11,9 @@ pub const MAX_MOVES: usize = 32;
 /// One move laid on a grid.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct MoveStep {
+    /// Columns moved, east positive.
     pub dx: i32,
+    /// Rows moved, north positive.
     pub dy: i32,
     /// The change of cell id.
     pub id_delta: isize,

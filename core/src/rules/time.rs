@@ -14,7 +14,11 @@ use crate::rules::Rule;
 /// (cell, heading, slot) only the cheapest is extended.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TimeSlots {
+    /// The width of a slot, seconds (greater than 0 in a scenario).
     pub step_s: f64,
+    /// Slots per (cell, heading), 1 to
+    /// [`MAX_TIME_SLOTS`](crate::scenario::MAX_TIME_SLOTS) in a scenario; the last
+    /// holds every later arrival.
     pub slots: u32,
 }
 

@@ -9,8 +9,11 @@ use crate::rules::StateCost;
 /// [`crate::rules::cost`]) and whether the state was expanded.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StateLabel {
+    /// The state ([`START`] for the start).
     pub state: StateId,
+    /// The label's cost so far, G + A + D, nmi-equivalents.
     pub cost_so_far: f64,
+    /// Whether the state has been expanded.
     pub closed: bool,
 }
 

@@ -135,21 +135,32 @@ impl Outcome {
 /// One move considered from the expanded state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Successor {
+    /// The move's direction, an index into the rules' `moves.moves`.
     pub dir: u8,
+    /// The cell the move leads to (moves that would leave the grid are not
+    /// listed).
     pub to: CellId,
+    /// What became of the move.
     pub outcome: Outcome,
 }
 
 /// One expansion: the state, its label, and what became of each move.
 #[derive(Clone, Debug, Default)]
 pub struct Expansion {
+    /// The state expanded ([`START`] for the start).
     pub state: StateId,
+    /// The state's cell.
     pub cell: CellId,
     /// The label's cost so far, G + A + D ([`crate::rules::cost`]).
     pub cost_so_far: f64,
     /// H ([`Search::h`]).
     pub h: f64,
+    /// The label's time at the cell, seconds, where time is kept
+    /// ([`Rules::time`]); otherwise NaN, but for the start, which may have
+    /// `t0`.
     pub t: f64,
+    /// What became of each of its moves, in direction order (when stepping;
+    /// [`Search::run`] records none).
     pub successors: Vec<Successor>,
 }
 
@@ -167,6 +178,7 @@ pub enum Step<'a> {
 /// Counts for one query.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Stats {
+    /// States expanded, the start included.
     pub expanded: u64,
     /// Labels put on the open list (opened or improved).
     pub pushed: u64,
@@ -177,6 +189,7 @@ pub struct Stats {
 }
 
 impl Stats {
+    /// The moves rejected by `rule` ([`Stats::rejected`]).
     pub fn rejected_by(&self, rule: Rule) -> u64 {
         self.rejected[rule as usize]
     }
@@ -228,10 +241,12 @@ pub struct Search {
 }
 
 impl Search {
+    /// The rules of the current query.
     pub fn rules(&self) -> &Rules {
         &self.rules
     }
 
+    /// The counts of the current query so far.
     pub fn stats(&self) -> &Stats {
         &self.labels.stats
     }

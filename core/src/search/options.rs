@@ -40,7 +40,10 @@ pub enum JumpPoints {
 /// the best H, and jump points where they pay.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SearchOptions {
+    /// Which H the search uses.
     pub heuristic: Heuristic,
+    /// When [`Search::run`](crate::search::Search::run) searches by jump
+    /// points.
     pub jump_points: JumpPoints,
 }
 

@@ -8,6 +8,8 @@ use crate::rules::Rules;
 /// A route found: its cells and the times it reaches them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Route {
+    /// The cells from the start to the goal, each one move from the last (the
+    /// start alone where it is the goal).
     pub cells: Vec<CellId>,
     /// Seconds, the same length as `cells`.
     pub times: Vec<f64>,
@@ -19,6 +21,7 @@ pub struct Route {
 /// reaches it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Waypoint {
+    /// The cell, `row * cols + col`.
     pub cell: CellId,
     /// The cell's centre, nmi.
     pub position: Vec2,
