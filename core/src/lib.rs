@@ -22,7 +22,7 @@
 //!   reverse resumable A*;
 //! - [`search`]: the A* stepper over (cell, heading, time slot) states, with
 //!   jump point search for the plain 8-direction case;
-//! - [`plan`]: one-shot planning and why there is no route;
+//! - [`plan`](mod@plan): one-shot planning and why there is no route;
 //! - [`simulation`]: flying a route and replanning on forecast updates;
 //! - [`random`]: seeded random scenarios;
 //! - [`movingai`]: the Moving AI Lab benchmark formats and a runner;

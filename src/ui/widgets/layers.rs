@@ -24,9 +24,7 @@ pub(super) fn layers(app: &App) -> Vec<Layer> {
     let (ra, rb) = rules.reference;
     for c in 0..n as CellId {
         let p = g.centre(c);
-        if let Some(d) = rules.limits.dmax_nmi
-            && rules.deviation(c) > d + 1e-9
-        {
+        if rules.beyond_dmax(c) {
             put(&mut out, c, Layer::OutsideCorridor);
         }
         if point_segment_distance(p, ra, rb) <= g.cell_nmi * 0.5 {

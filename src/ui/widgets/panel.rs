@@ -105,11 +105,12 @@ fn search_lines(app: &App, lines: &mut Vec<Line<'_>>) {
     ]));
     if app.steps > 0 && !app.search.is_done() {
         let e = app.search.last_expansion();
-        let t = if e.state == skyroute_core::search::START {
-            skyroute_core::rules::Terms::default()
-        } else {
-            app.rules.terms(&app.search.route_to(e.state).cells)
-        };
+        // The start has no move behind it: its terms are all zero.
+        let t = app
+            .search
+            .cost_of(e.state)
+            .map(|c| c.terms)
+            .unwrap_or_default();
         let (c, r) = app.scenario.grid.col_row(e.cell);
         lines.push(Line::from(vec![
             head("Node"),
