@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release --example plan_case1`
 
-use skyroute_core::plan::plan;
+use skyroute_core::plan::{PlanOutcome, plan};
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::{CASE1_TOML, Scenario};
 use skyroute_core::search::SearchOptions;
@@ -13,10 +13,23 @@ fn main() -> Result<(), skyroute_core::error::Error> {
     let scenario = Scenario::from_toml("case1.toml", CASE1_TOML)?;
     let rules = Rules::for_scenario(&scenario);
     let p = plan(&rules, SearchOptions::default())?;
-    let Some(route) = &p.route else {
-        println!("{}: no route", scenario.name);
-        return Ok(());
+    let found = match &p.outcome {
+        PlanOutcome::Found(found) => found,
+        PlanOutcome::NoRoute(why) => {
+            let rejected: Vec<String> = why
+                .rejected
+                .iter()
+                .map(|(rule, n)| format!("{} {n}", rule.as_str()))
+                .collect();
+            println!(
+                "{}: no route; moves rejected: {}",
+                scenario.name,
+                rejected.join(", ")
+            );
+            return Ok(());
+        }
     };
+    let route = &found.route;
     println!("{}", scenario.name);
     println!("waypoint      x nmi    y nmi      t s");
     for (i, w) in route.waypoints(&rules).enumerate() {
@@ -25,12 +38,12 @@ fn main() -> Result<(), skyroute_core::error::Error> {
             w.position.x, w.position.y, w.t_s
         );
     }
-    let t = p.terms.expect("a route has its terms");
+    let t = found.terms;
     println!(
         "cost {:.3} = distance {:.3} + turn {:.3} + deviation {:.3}",
         t.total, t.distance_nmi, t.turn_cost, t.deviation_cost
     );
-    if let Some(s) = &p.min_separation {
+    if let Some(s) = &found.min_separation {
         println!(
             "closest approach: {:.2} nmi from {} at t = {:.1} s (minimum {} nmi)",
             s.distance_nmi, s.callsign, s.time_s, scenario.limits.separation_nmi

@@ -33,17 +33,20 @@
 //! Plan the paper's case 1 (embedded in the crate) and check the route keeps
 //! its separation from the crossing traffic:
 //! ```
-//! use skyroute_core::{CASE1_TOML, Rules, Scenario, SearchOptions, plan};
+//! use skyroute_core::{CASE1_TOML, PlanOutcome, Rules, Scenario, SearchOptions, plan};
 //!
 //! let scenario = Scenario::from_toml("case1.toml", CASE1_TOML).unwrap();
 //! let rules = Rules::for_scenario(&scenario);
 //! let p = plan(&rules, SearchOptions::default()).unwrap();
-//! let route = p.route.expect("case 1 has a route");
-//! assert_eq!(route.cells[0], rules.start);
-//! assert_eq!(*route.cells.last().unwrap(), rules.goal);
-//! assert!(p.min_separation.unwrap().distance_nmi >= scenario.limits.separation_nmi);
+//! let PlanOutcome::Found(found) = &p.outcome else {
+//!     panic!("case 1 has a route");
+//! };
+//! assert_eq!(found.route.cells[0], rules.start);
+//! assert_eq!(*found.route.cells.last().unwrap(), rules.goal);
+//! let closest = found.min_separation.as_ref().expect("case 1 has traffic");
+//! assert!(closest.distance_nmi >= scenario.limits.separation_nmi);
 //! // F = G + A + D at the goal, where H = 0.
-//! let t = p.terms.unwrap();
+//! let t = found.terms;
 //! assert!((t.total - (t.distance_nmi + t.turn_cost + t.deviation_cost)).abs() < 1e-9);
 //! ```
 //!
@@ -86,7 +89,9 @@ pub use load::open;
 pub use model::airspace::{Area, AreaKind, CellId, Grid, Motion, Traffic, Weather};
 pub use model::geometry::{Shape, Vec2, v2};
 pub use model::moves::Neighborhood;
-pub use plan::{Plan, Relaxations, Separation, plan, plan_with, relaxations};
+pub use plan::{
+    FoundRoute, NoRoute, Plan, PlanOutcome, Relaxations, Separation, plan, plan_with, relaxations,
+};
 pub use random::{RandomSpec, random_scenario};
 pub use rules::{Rule, Rules, Terms};
 pub use scenario::{

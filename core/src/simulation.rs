@@ -105,11 +105,11 @@ impl Simulator {
             from_s: 0.0,
             reason: "initial plan with the forecast at t = 0".into(),
             found: first.found(),
-            cost: first.terms.map(|t| t.total),
+            cost: first.terms().copied().map(|t| t.total),
             elapsed: first.elapsed,
         }];
         let found = first.found();
-        let (cells, times) = match first.route {
+        let (cells, times) = match first.into_route() {
             Some(r) => (r.cells, r.times),
             None => (vec![rules.start], vec![0.0]),
         };
@@ -241,10 +241,10 @@ impl Simulator {
             from_s: self.times[i],
             reason: describe(u),
             found: p.found(),
-            cost: p.terms.map(|t| t.total),
+            cost: p.terms().copied().map(|t| t.total),
             elapsed: p.elapsed,
         });
-        if let Some(new) = p.route {
+        if let Some(new) = p.into_route() {
             self.cells.truncate(i);
             self.times.truncate(i);
             self.cells.extend_from_slice(&new.cells);

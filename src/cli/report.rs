@@ -50,12 +50,12 @@ pub fn plan_json(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
         "status": if plan.found() { "found" } else { "no_path" },
         "start": [start.x, start.y],
         "goal": [goal.x, goal.y],
-        "waypoints": plan.route.as_ref().map_or(Vec::new(), |r| {
+        "waypoints": plan.route().map_or(Vec::new(), |r| {
             r.waypoints(rules).map(|w| json!({
                 "x_nmi": w.position.x, "y_nmi": w.position.y, "t_s": round(w.t_s, 3),
             })).collect()
         }),
-        "cost": plan.terms.map(|t| json!({
+        "cost": plan.terms().copied().map(|t| json!({
             "total": t.total,
             "distance_nmi": t.distance_nmi,
             "turn_deg": t.turn_deg,
@@ -63,7 +63,7 @@ pub fn plan_json(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
             "turn_cost": t.turn_cost,
             "deviation_cost": t.deviation_cost,
         })),
-        "min_separation_nmi": plan.min_separation.as_ref().map(|s| s.distance_nmi),
+        "min_separation_nmi": plan.min_separation().map(|s| s.distance_nmi),
         "limits": limits_json(rules),
         "neighborhood": rules.moves.len(),
         "search": {
@@ -150,7 +150,7 @@ pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
         rules.moves.len()
     );
     let _ = writeln!(s, "from cell ({sc}, {sr}) to cell ({gc}, {gr})");
-    match (&plan.route, &plan.terms) {
+    match (plan.route(), plan.terms()) {
         (Some(route), Some(t)) => {
             let _ = writeln!(
                 s,
@@ -164,7 +164,7 @@ pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
                 "cost:     {:.3} = distance {:.3} + turn {:.3} ({:.1} deg) + deviation {:.3}",
                 t.total, t.distance_nmi, t.turn_cost, t.turn_deg, t.deviation_cost
             );
-            closest_line(&mut s, plan.min_separation.as_ref());
+            closest_line(&mut s, plan.min_separation());
             track_lines(
                 &mut s,
                 "waypoints",

@@ -5,7 +5,7 @@
 use crate::error::Error;
 use skyroute_core::model::airspace::{CellId, Weather};
 use skyroute_core::model::geometry::Vec2;
-use skyroute_core::plan::{Plan, Relaxations, relaxations};
+use skyroute_core::plan::{NoRoute, Plan, PlanOutcome, Relaxations, relaxations};
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
 use skyroute_core::search::{JumpPoints, Outcome, Search, SearchOptions, Step};
@@ -199,15 +199,16 @@ impl App {
             self.notes_current = false;
         }
         let plan = Plan::of_search(&self.search, t.elapsed());
-        let relax = match plan.route {
-            Some(_) => None,
-            None => relaxations(&self.rules, SearchOptions::default()).ok(),
+        let relax = if plan.found() {
+            None
+        } else {
+            relaxations(&self.rules, SearchOptions::default()).ok()
         };
         let old = std::mem::replace(&mut self.plan, PlanView { plan, relax });
         if old.plan.stats.expanded > 0 {
             self.ghost = Some(old);
         }
-        let summary = match &self.plan.plan.terms {
+        let summary = match self.plan.plan.terms() {
             Some(t) => format!("{why}: cost {:.2}", t.total),
             None => format!("{why}: no route"),
         };
@@ -313,9 +314,9 @@ impl App {
 fn empty_plan() -> PlanView {
     PlanView {
         plan: Plan {
-            route: None,
-            terms: None,
-            min_separation: None,
+            outcome: PlanOutcome::NoRoute(NoRoute {
+                rejected: Vec::new(),
+            }),
             stats: Default::default(),
             h_expanded: 0,
             elapsed: Duration::ZERO,

@@ -21,13 +21,13 @@ fn plan_of(s: &Scenario) -> Plan {
 }
 
 fn cost(p: &Plan) -> f64 {
-    p.terms.expect("a route").total
+    p.terms().copied().expect("a route").total
 }
 
 /// The largest turn at any waypoint of a plan's route, initial heading included.
 fn max_turn(s: &Scenario, p: &Plan) -> f64 {
     use skyroute_core::model::geometry::{angle_between_deg, heading_vec};
-    let cells = &p.route.as_ref().unwrap().cells;
+    let cells = &p.route().unwrap().cells;
     let mut dirs: Vec<_> = s
         .aircraft
         .initial_heading_deg
@@ -52,7 +52,7 @@ fn case1_plans_and_keeps_separation_from_sia318() {
         Scenario::from_toml("embedded", skyroute_core::scenario::CASE1_TOML).unwrap()
     );
     let p = plan_of(&s);
-    let sep = p.min_separation.as_ref().expect("case 1 has traffic");
+    let sep = p.min_separation().expect("case 1 has traffic");
     assert_eq!(sep.callsign, "SIA318");
     assert!(sep.distance_nmi >= 5.0, "{sep:?}");
     // Without the separation limit the route is cheaper: the traffic binds.
@@ -66,7 +66,7 @@ fn case2_plans_around_weather_and_prohibited_areas() {
     let s = load("case2.toml");
     assert!(s.traffic.is_empty());
     let p = plan_of(&s);
-    let route = p.route.as_ref().expect("case 2 has a route");
+    let route = p.route().expect("case 2 has a route");
     let (c0, r0) = s.grid.col_row(route.cells[0]);
     let (c1, r1) = s.grid.col_row(*route.cells.last().unwrap());
     assert_eq!((c0, r0), (0, 29), "starts top left");
@@ -74,7 +74,7 @@ fn case2_plans_around_weather_and_prohibited_areas() {
     // The obstacles lie across the direct line: the route is longer than it.
     let direct =
         (s.grid.centre(route.cells[0]) - s.grid.centre(*route.cells.last().unwrap())).norm();
-    assert!(p.terms.unwrap().distance_nmi > direct + 1.0);
+    assert!(p.terms().copied().unwrap().distance_nmi > direct + 1.0);
 }
 
 #[test]
@@ -97,8 +97,7 @@ fn tight_dmax_binds() {
     let s = load("tight_dmax.toml");
     let rules = Rules::for_scenario(&s);
     let max_dev = |p: &Plan| {
-        p.route
-            .as_ref()
+        p.route()
             .unwrap()
             .cells
             .iter()
@@ -118,12 +117,12 @@ fn tight_dmax_binds() {
 fn crossing_intruder_binds_between_waypoints() {
     let s = load("crossing.toml");
     let p = plan_of(&s);
-    assert!(p.min_separation.as_ref().unwrap().distance_nmi >= 5.0);
+    assert!(p.min_separation().unwrap().distance_nmi >= 5.0);
     let mut free = s.clone();
     free.limits.separation_nmi = 0.0;
     let q = plan_of(&free);
     // The straight route would meet DLH401.
-    assert!(q.min_separation.as_ref().unwrap().distance_nmi < 1.0);
+    assert!(q.min_separation().unwrap().distance_nmi < 1.0);
     assert!(cost(&q) < cost(&p) - 1e-6);
 }
 
@@ -160,7 +159,7 @@ fn fly_replans_on_the_update_and_keeps_separation() {
     // The initial route was straight through where Cb 2 builds; the flown
     // track is not, and touches no weather in force.
     let initial = plan_of(&s);
-    assert_ne!(initial.route.unwrap().cells, f.cells);
+    assert_ne!(initial.into_route().unwrap().cells, f.cells);
     assert!(!f.weather_conflict);
     let sep = f
         .min_separation

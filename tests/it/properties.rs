@@ -48,11 +48,14 @@ fn run(s: &Scenario, heuristic: Heuristic) -> Plan {
 
 /// The route of a plan, if any, passes the checker, and the figures agree.
 fn assert_route_valid(ck: &Checker, p: &Plan, text: &str, mode: &str) -> Result<(), TestCaseError> {
-    let Some(route) = &p.route else {
-        prop_assert!(p.terms.is_none(), "{mode}: terms without a route");
+    let Some(route) = p.route() else {
+        prop_assert!(
+            p.terms().copied().is_none(),
+            "{mode}: terms without a route"
+        );
         return Ok(());
     };
-    let terms = p.terms.expect("a route has terms");
+    let terms = p.terms().copied().expect("a route has terms");
     let c = ck.check_route(&route.cells);
     prop_assert!(
         c.ok(),
@@ -104,11 +107,11 @@ fn costs_equal(a: Option<f64>, b: Option<f64>) -> bool {
 }
 
 fn cost_of(p: &Plan) -> Option<f64> {
-    p.route.as_ref().map(|r| r.cost)
+    p.route().map(|r| r.cost)
 }
 
 fn cells_of(p: &Plan) -> Option<&[CellId]> {
-    p.route.as_ref().map(|r| r.cells.as_slice())
+    p.route().map(|r| r.cells.as_slice())
 }
 
 proptest! {
@@ -328,7 +331,7 @@ velocity_kt = [0.0, -216.80381807538544]"#,
     let reference = naive_dijkstra(&ck, slots).expect("a route");
     let planned = plan(&rules, SearchOptions::default())
         .expect("fits")
-        .route
+        .into_route()
         .expect("a route");
     assert!(
         (reference.cost - planned.cost).abs() <= COST_TOL,
@@ -378,7 +381,7 @@ fn checker_catches_a_cut_corner_of_a_restricted_cell() {
         assert!(c.ok(), "{area}: {:?}", c.violations);
         // The planner agrees: it goes round (cost 2 + deviation terms).
         let p = run(&s, Heuristic::Best);
-        let r = p.route.expect("a route round the corner");
+        let r = p.into_route().expect("a route round the corner");
         assert_eq!(r.cells.len(), 3, "{area}");
         assert!(ck.check_route(&r.cells).ok());
     }
@@ -537,9 +540,9 @@ fn planner_checks_separation_when_start_is_goal() {
     assert!(c.has(Broken::Separation, None), "{:?}", c.violations);
     let p = run(&s, Heuristic::Best);
     assert!(
-        p.route.is_none(),
+        p.route().is_none(),
         "the planner returns {:?}, 0.5 nmi from the traffic at t = 0 (limit 1 nmi)",
-        p.route.map(|r| r.cells)
+        p.into_route().map(|r| r.cells)
     );
 }
 
@@ -561,9 +564,9 @@ fn planner_checks_a_one_point_track() {
     assert!(ck.check_route(&only).has(Broken::Separation, Some(0)));
     let p = run(&s, Heuristic::Best);
     assert!(
-        p.route.is_none(),
+        p.route().is_none(),
         "the planner returns {:?} through the one-point track",
-        p.route.map(|r| r.cells)
+        p.into_route().map(|r| r.cells)
     );
 }
 

@@ -683,7 +683,7 @@ fn start_equal_to_goal_is_a_zero_length_route() {
     assert_eq!(s.aircraft.start, s.aircraft.goal);
     let rules = skyroute_core::rules::Rules::for_scenario(&s);
     let plan = skyroute_core::plan::plan(&rules, SearchOptions::default()).expect("a small grid");
-    let route = plan.route.expect("a route");
+    let route = plan.into_route().expect("a route");
     assert_eq!(route.cells.len(), 1);
     assert_eq!(route.cost, 0.0);
 }

@@ -180,7 +180,7 @@ fn a_scenario_loaded_is_compiled_afresh_where_it_differs() {
     use skyroute_core::model::airspace::{Area, AreaKind};
     use skyroute_core::model::geometry::{Rect, Shape, v2};
     let mut a = app("case1.toml");
-    let before = a.plan().plan.route.clone().expect("a route");
+    let before = a.plan().plan.route().cloned().expect("a route");
     // A wall across the grid between the gates, but for a gap at the top.
     let mut s = a.scenario().clone();
     s.restricted.push(Area {
@@ -195,10 +195,10 @@ fn a_scenario_loaded_is_compiled_afresh_where_it_differs() {
     let rules = skyroute_core::rules::Rules::for_scenario(a.scenario());
     let fresh = skyroute_core::plan::plan(&rules, SearchOptions::default()).expect("plans");
     assert_eq!(
-        a.plan().plan.route.as_ref().map(|r| &r.cells),
-        fresh.route.as_ref().map(|r| &r.cells)
+        a.plan().plan.route().map(|r| &r.cells),
+        fresh.route().map(|r| &r.cells)
     );
-    assert_ne!(a.plan().plan.route, Some(before), "the wall matters");
+    assert_ne!(a.plan().plan.route(), Some(&before), "the wall matters");
 }
 
 fn colours_of(t: &Terminal<TestBackend>, glyph: char) -> Vec<Color> {
@@ -289,13 +289,13 @@ fn no_size_makes_it_panic() {
 #[test]
 fn amax_change_replans_and_keeps_a_ghost() {
     let mut a = app("case1.toml");
-    let before = a.plan().plan.terms.unwrap().total;
+    let before = a.plan().plan.terms().copied().unwrap().total;
     update(&mut a, Action::Amax(-5.0));
     assert_eq!(a.scenario().limits.amax_deg, 40.0);
-    let after = a.plan().plan.terms.unwrap().total;
+    let after = a.plan().plan.terms().copied().unwrap().total;
     assert!(after > before, "a tighter Amax cannot be cheaper");
     let ghost = a.ghost().expect("the previous plan is kept");
-    assert!((ghost.plan.terms.unwrap().total - before).abs() < 1e-12);
+    assert!((ghost.plan.terms().copied().unwrap().total - before).abs() < 1e-12);
     // The same planner as the command line.
     let p = skyroute_core::plan::plan(
         &skyroute_core::rules::Rules::for_scenario(a.scenario()),
@@ -303,8 +303,8 @@ fn amax_change_replans_and_keeps_a_ghost() {
     )
     .unwrap();
     assert_eq!(
-        p.route.unwrap().cells,
-        a.plan().plan.route.as_ref().unwrap().cells
+        p.into_route().unwrap().cells,
+        a.plan().plan.route().unwrap().cells
     );
     // Limits clamp to their ranges.
     for _ in 0..50 {
@@ -326,7 +326,7 @@ fn dmax_toggles_off_and_back_and_separation_moves() {
     assert_eq!(a.scenario().limits.dmax_nmi, Some(18.0));
     update(&mut a, Action::Separation(0.5));
     assert_eq!(a.scenario().limits.separation_nmi, 5.5);
-    let sep = a.plan().plan.min_separation.as_ref().unwrap().distance_nmi;
+    let sep = a.plan().plan.min_separation().unwrap().distance_nmi;
     assert!(sep >= 5.5);
 }
 
@@ -352,7 +352,7 @@ fn stepping_forward_and_back_replays_the_same_search() {
     assert!(a.search().is_done());
     assert_eq!(
         a.search().route().unwrap().cells,
-        a.plan().plan.route.as_ref().unwrap().cells
+        a.plan().plan.route().unwrap().cells
     );
     // Animation steps on ticks and stops at the end.
     update(&mut a, Action::ToggleRun);
@@ -371,21 +371,13 @@ fn inspector_moves_the_cursor_and_edits() {
     update(&mut a, Action::Move(Dir::North));
     assert_eq!(a.cursor(), (c + 1, r + 1));
     // Put a restricted cell on the route: the replan avoids it.
-    let route = a.plan().plan.route.clone().unwrap();
+    let route = a.plan().plan.route().cloned().unwrap();
     let on_route = route.cells[route.cells.len() / 2];
     let cell = a.scenario().grid.col_row(on_route);
     cursor_to(&mut a, cell);
     update(&mut a, Action::ToggleCell);
     assert!(a.rules().static_obstacles().is_restricted_cell(on_route));
-    assert!(
-        !a.plan()
-            .plan
-            .route
-            .as_ref()
-            .unwrap()
-            .cells
-            .contains(&on_route)
-    );
+    assert!(!a.plan().plan.route().unwrap().cells.contains(&on_route));
     update(&mut a, Action::ToggleCell);
     assert!(!a.rules().static_obstacles().is_restricted_cell(on_route));
     // Move the end gate.
@@ -393,7 +385,7 @@ fn inspector_moves_the_cursor_and_edits() {
     update(&mut a, Action::SetGoal);
     assert_eq!(a.rules().goal, a.scenario().grid.id(20, 20));
     assert_eq!(
-        *a.plan().plan.route.as_ref().unwrap().cells.last().unwrap(),
+        *a.plan().plan.route().unwrap().cells.last().unwrap(),
         a.rules().goal
     );
     // An obstacle on a gate, or a gate in an obstacle, is refused with a
@@ -536,7 +528,7 @@ fn random_scenarios_are_seeded() {
     let mut a = app("case1.toml");
     update(&mut a, Action::Random);
     let first = a.scenario().clone();
-    assert!(a.plan().plan.route.is_some());
+    assert!(a.plan().plan.route().is_some());
     let mut b = app("case1.toml");
     update(&mut b, Action::Random);
     assert_eq!(*b.scenario(), first, "same seed, same scenario");

@@ -72,7 +72,10 @@ mod tests {
                 ..SearchOptions::default()
             };
             let p = plan(&rules, options).unwrap();
-            (p.route.expect("case 1 has a route").cost, p.stats.expanded)
+            (
+                p.route().expect("case 1 has a route").cost,
+                p.stats.expanded,
+            )
         };
         let (best, straight, dijkstra) = (
             run(Heuristic::Best),

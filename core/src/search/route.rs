@@ -121,7 +121,7 @@ mod tests {
         let rules = crate::rules::case1();
         let route = plan(&rules, SearchOptions::default())
             .unwrap()
-            .route
+            .into_route()
             .unwrap();
         let w: Vec<_> = route.waypoints(&rules).collect();
         assert_eq!(w.len(), route.cells.len());

@@ -73,14 +73,14 @@ pub(super) fn layers(app: &App) -> Vec<Layer> {
     // Routes: the previous one faint, the current one on top.
     let route_cells: Option<Vec<CellId>> = match app.playback.as_ref() {
         Some(p) => Some(p.sim.route().0.to_vec()),
-        None => app.plan.plan.route.as_ref().map(|r| r.cells.clone()),
+        None => app.plan.plan.route().map(|r| r.cells.clone()),
     };
     let ghost_cells: Option<Vec<CellId>> = match app.playback.as_ref() {
         Some(p) => p.ghost.clone(),
         None => app
             .ghost
             .as_ref()
-            .and_then(|g| g.plan.route.as_ref())
+            .and_then(|g| g.plan.route())
             .map(|r| r.cells.clone()),
     };
     if let Some(cells) = ghost_cells {

@@ -17,9 +17,9 @@ pub(super) fn plan_lines(
 ) {
     let plan = &view.plan;
     let ghost = ghost.map(|g| &g.plan);
-    match (&plan.route, &plan.terms) {
+    match (plan.route(), plan.terms()) {
         (Some(_), Some(t)) => {
-            let g = ghost.and_then(|g| g.terms);
+            let g = ghost.and_then(|g| g.terms().copied());
             lines.push(Line::from(vec![
                 head("Route"),
                 Span::raw(format!(
@@ -39,7 +39,7 @@ pub(super) fn plan_lines(
                     fmt_delta(ft, ghost.and_then(|g| g.flight_time_s()), " s", 0),
                 )),
             ]));
-            let sep = plan.min_separation.as_ref();
+            let sep = plan.min_separation();
             lines.push(Line::from(vec![
                 head(""),
                 Span::raw(format!(
@@ -48,7 +48,7 @@ pub(super) fn plan_lines(
                         "{:.2} nmi",
                         s.distance_nmi
                     )),
-                    match (sep, ghost.and_then(|g| g.min_separation.as_ref())) {
+                    match (sep, ghost.and_then(|g| g.min_separation())) {
                         (Some(a), Some(b)) =>
                             fmt_delta(a.distance_nmi, Some(b.distance_nmi), " nmi", 2),
                         _ => String::new(),
