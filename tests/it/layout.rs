@@ -86,22 +86,92 @@ fn modules(src: &Path) -> Vec<Module> {
     out
 }
 
+/// The paths in a `use` group's text (`a::{b, c::{d, e}}, f`), each as
+/// its segments; a glob (`*`) ends a path.
+fn group_paths(text: &str) -> Vec<Vec<String>> {
+    // Split at the commas of this level.
+    let mut items = Vec::new();
+    let (mut depth, mut start) = (0, 0);
+    for (i, c) in text.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' => depth -= 1,
+            ',' if depth == 0 => {
+                items.push(&text[start..i]);
+                start = i + 1;
+            }
+            _ => {}
+        }
+    }
+    items.push(&text[start..]);
+    let mut out = Vec::new();
+    for item in items {
+        let item = item.trim();
+        if item.is_empty() {
+            continue;
+        }
+        let mut head = Vec::new();
+        let mut rest = item;
+        loop {
+            if let Some(inner) = rest.strip_prefix('{') {
+                let inner = inner.strip_suffix('}').unwrap_or(inner);
+                for p in group_paths(inner) {
+                    let mut q = head.clone();
+                    q.extend(p);
+                    out.push(q);
+                }
+                break;
+            }
+            let word: String = rest
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '*')
+                .collect();
+            if word.is_empty() {
+                out.push(head);
+                break;
+            }
+            head.push(word.clone());
+            rest = rest[word.len()..].trim_start();
+            match rest.strip_prefix("::") {
+                Some(r) => rest = r.trim_start(),
+                None => {
+                    out.push(head);
+                    break;
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The end of the `use` group or path that starts `text`: its closing
+/// brace, or the first character that cannot be in a path.
+fn path_text(text: &str) -> &str {
+    let mut depth = 0;
+    for (i, c) in text.char_indices() {
+        match c {
+            '{' => depth += 1,
+            '}' if depth == 0 => return &text[..i],
+            '}' => {
+                depth -= 1;
+                if depth == 0 {
+                    return &text[..=i];
+                }
+            }
+            c if depth == 0 && !(c.is_alphanumeric() || c == '_' || c == ':' || c == '*') => {
+                return &text[..i];
+            }
+            _ => {}
+        }
+    }
+    text
+}
+
 /// The module paths a module's code names: `crate::a::b` gives `[a, b]`,
-/// `super::x` in `[p, q]` gives `[p, x]`, and `use crate::{a, b::c}` gives
-/// both.
+/// `super::x` in `[p, q]` gives `[p, x]`, and `use crate::{a, b::{c, d}}`
+/// gives each.
 fn references(m: &Module) -> Vec<Vec<String>> {
     let mut refs = Vec::new();
-    let words = |s: &str| -> Vec<String> {
-        s.split("::")
-            .map(|w| {
-                w.trim()
-                    .chars()
-                    .take_while(|c| c.is_alphanumeric() || *c == '_')
-                    .collect::<String>()
-            })
-            .take_while(|w| !w.is_empty())
-            .collect()
-    };
     for (prefix, base) in [
         ("crate::", Vec::new()),
         // `super` of a file's module is its parent; of a `mod.rs`, the
@@ -115,29 +185,85 @@ fn references(m: &Module) -> Vec<Vec<String>> {
             if before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == ':') {
                 continue;
             }
-            if let Some(group) = rest.strip_prefix('{') {
-                let end = group.find('}').unwrap_or(group.len());
-                for item in group[..end].split(',') {
-                    let mut p = base.clone();
-                    p.extend(words(item));
-                    refs.push(p);
-                }
-            } else {
-                let mut p = base.clone();
-                p.extend(words(rest));
-                refs.push(p);
+            for p in group_paths(path_text(rest)) {
+                let mut q = base.clone();
+                q.extend(p);
+                refs.push(q);
             }
         }
     }
     refs
 }
 
+/// What the `pub use` lines of each folder's `mod.rs` (and of `lib.rs`)
+/// re-export: `(folder, name)` to the module path that defines the name,
+/// and, for a glob, `(folder, "*")` to every module the folder re-exports
+/// from.
+fn re_exports(mods: &[Module]) -> BTreeMap<(Vec<String>, String), Vec<Vec<String>>> {
+    let mut map: BTreeMap<(Vec<String>, String), Vec<Vec<String>>> = BTreeMap::new();
+    for m in mods {
+        let mut rest = m.code.as_str();
+        while let Some(i) = rest.find("pub use ") {
+            rest = &rest[i + "pub use ".len()..];
+            let (base, text) = if let Some(r) = rest.strip_prefix("crate::") {
+                (Vec::new(), r)
+            } else if let Some(r) = rest.strip_prefix("super::") {
+                (m.path[..m.path.len().saturating_sub(1)].to_vec(), r)
+            } else {
+                (m.path.clone(), rest)
+            };
+            for p in group_paths(path_text(text)) {
+                let Some(name) = p.last().cloned() else {
+                    continue;
+                };
+                let mut from = base.clone();
+                from.extend(p[..p.len() - 1].iter().cloned());
+                map.entry((m.path.clone(), name))
+                    .or_default()
+                    .push(from.clone());
+                map.entry((m.path.clone(), "*".into()))
+                    .or_default()
+                    .push(from);
+            }
+        }
+    }
+    map
+}
+
+/// A referenced path with its re-exports followed: `super::Name`, where the
+/// folder's `mod.rs` re-exports `Name` from a file, names that file.
+fn resolved(
+    path: Vec<String>,
+    known: &BTreeSet<Vec<String>>,
+    exports: &BTreeMap<(Vec<String>, String), Vec<Vec<String>>>,
+) -> Vec<Vec<String>> {
+    // The longest known module that the path starts with, and the name
+    // after it.
+    let mut k = path.len();
+    while k > 0 && !known.contains(&path[..k]) {
+        k -= 1;
+    }
+    let (module, name) = (path[..k].to_vec(), path.get(k).cloned());
+    match name.and_then(|n| exports.get(&(module.clone(), n))) {
+        Some(from) => from
+            .iter()
+            .filter(|f| **f != module)
+            .flat_map(|f| resolved(f.clone(), known, exports))
+            .chain(std::iter::once(module.clone()))
+            .collect(),
+        None => vec![module],
+    }
+}
+
 /// The edges between the units that `unit_of` maps module paths to (None:
-/// not a unit at this level), without self-loops.
+/// not a unit at this level), without self-loops; references are followed
+/// through re-exports to the modules that define what they name.
 fn graph(
     mods: &[Module],
     unit_of: impl Fn(&[String]) -> Option<String>,
 ) -> BTreeMap<String, BTreeSet<String>> {
+    let known: BTreeSet<Vec<String>> = mods.iter().map(|m| m.path.clone()).collect();
+    let exports = re_exports(mods);
     let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for m in mods {
         let Some(from) = unit_of(&m.path) else {
@@ -145,10 +271,12 @@ fn graph(
         };
         g.entry(from.clone()).or_default();
         for r in references(m) {
-            if let Some(to) = unit_of(&r)
-                && to != from
-            {
-                g.entry(from.clone()).or_default().insert(to);
+            for target in resolved(r, &known, &exports) {
+                if let Some(to) = unit_of(&target)
+                    && to != from
+                {
+                    g.entry(from.clone()).or_default().insert(to);
+                }
             }
         }
     }
@@ -239,10 +367,25 @@ fn no_module_cycles_in_the_library_or_the_program() {
     assert!(found.is_empty(), "module cycles:\n{}", found.join("\n"));
 }
 
+/// The cycles that [`cycles_in`] finds in a crate of these files, written
+/// to a folder of their own.
+fn cycles_of_files(files: &[(&str, &str)]) -> Vec<String> {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let n = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("skyroute-layout-{}-{n}", std::process::id()));
+    for (name, text) in files {
+        let p = dir.join(name);
+        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
+        std::fs::write(p, text).unwrap();
+    }
+    let found = cycles_in(&dir);
+    std::fs::remove_dir_all(&dir).unwrap();
+    found
+}
+
 #[test]
 fn the_cycle_check_finds_a_cycle() {
     // Two layers that name each other, and two rooms of one layer.
-    let dir = std::env::temp_dir().join(format!("skyroute-layout-{}", std::process::id()));
     let files = [
         ("lib.rs", "pub mod a;\npub mod b;\n"),
         ("a/mod.rs", "mod x;\nmod y;\nuse crate::b::Thing;\n"),
@@ -253,13 +396,25 @@ fn the_cycle_check_finds_a_cycle() {
             "use crate::{a::X, a};\n// crate::nothing in a comment\n",
         ),
     ];
-    for (name, text) in files {
-        let p = dir.join(name);
-        std::fs::create_dir_all(p.parent().unwrap()).unwrap();
-        std::fs::write(p, text).unwrap();
-    }
-    let found = cycles_in(&dir);
-    std::fs::remove_dir_all(&dir).unwrap();
+    let found = cycles_of_files(&files);
+    assert_eq!(found.len(), 2, "{found:?}");
+    assert!(found[0].contains("layers a -> b -> a"), "{found:?}");
+    assert!(found[1].contains("files x -> y -> x"), "{found:?}");
+}
+
+#[test]
+fn the_cycle_check_follows_re_exports_and_nested_groups() {
+    // `y` names `X` through the folder's re-export, and `b` names `a` in a
+    // nested group: both cycles must be found.
+    let files = [
+        ("lib.rs", "pub mod a;\npub mod b;\n"),
+        ("a/mod.rs", "mod x;\nmod y;\npub use x::X;\npub use y::Y;\n"),
+        ("a/x.rs", "use super::Y;\npub struct X;\n"),
+        ("a/y.rs", "use super::X;\npub struct Y;\nuse crate::b::B;\n"),
+        ("b.rs", "use crate::{c::D, a::{X, Y}};\npub struct B;\n"),
+        ("c.rs", "pub struct D;\n"),
+    ];
+    let found = cycles_of_files(&files);
     assert_eq!(found.len(), 2, "{found:?}");
     assert!(found[0].contains("layers a -> b -> a"), "{found:?}");
     assert!(found[1].contains("files x -> y -> x"), "{found:?}");

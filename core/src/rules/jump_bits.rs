@@ -1,10 +1,9 @@
 //! The free cells of a grid as 64-bit words, by rows and by columns: what
 //! jump point search ([`crate::search::jump`]) reads to jump 64 cells at a
 //! time. Built from the static obstacles, and cached with them
-//! ([`StaticObstacles::jump_bits`]).
+//! ([`StaticObstacles::jump_bits`](super::StaticObstacles::jump_bits)).
 
-use super::StaticObstacles;
-use crate::model::airspace::Grid;
+use crate::model::airspace::{CellId, Grid};
 
 /// The free cells of a grid as bits, by rows and by columns, each line
 /// padded with a blocked word at both ends and with a blocked line beyond
@@ -32,8 +31,9 @@ pub struct JumpBits {
 pub const OPEN_SHARE_TO_JUMP: f64 = 0.25;
 
 impl JumpBits {
-    /// The free cells of `grid` given the obstacle cells of `obstacles`.
-    pub(crate) fn new(grid: &Grid, obstacles: &StaticObstacles) -> JumpBits {
+    /// The free cells of `grid`: those that `blocked` does not say are
+    /// blocked ([`super::StaticObstacles::is_blocked_cell`]).
+    pub(crate) fn new(grid: &Grid, blocked: impl Fn(CellId) -> bool) -> JumpBits {
         let (cols, rows) = (grid.cols as usize, grid.rows as usize);
         let row_words = cols.div_ceil(64) + 2;
         let col_words = rows.div_ceil(64) + 2;
@@ -41,7 +41,7 @@ impl JumpBits {
         let mut by_col = vec![0u64; (cols + 2) * col_words];
         for r in 0..rows {
             for c in 0..cols {
-                if !obstacles.is_blocked_cell(grid.id(c as u32, r as u32)) {
+                if !blocked(grid.id(c as u32, r as u32)) {
                     let x = c + 64;
                     by_row[(r + 1) * row_words + x / 64] |= 1 << (x % 64);
                     let y = r + 64;

@@ -110,7 +110,7 @@ impl StaticObstacles {
     /// these obstacles were compiled for.
     pub fn jump_bits(&self) -> &JumpBits {
         self.jump_bits
-            .get_or_init(|| JumpBits::new(&self.grid, self))
+            .get_or_init(|| JumpBits::new(&self.grid, |c| self.is_blocked_cell(c)))
     }
 
     /// Whether a cell is an obstacle cell of the restricted layer.

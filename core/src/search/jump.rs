@@ -295,7 +295,7 @@ mod tests {
             };
             grids += 1;
             let rules = crate::rules::Rules::for_scenario(&s);
-            let bits = JumpBits::new(&s.grid, rules.static_obstacles());
+            let bits = JumpBits::new(&s.grid, |c| rules.static_obstacles().is_blocked_cell(c));
             // The free and the open cells, cell by cell.
             let (mut free, mut open) = (0, 0);
             for r in 0..rows as i64 {
