@@ -13,9 +13,9 @@
 //!
 //! What a user needs is re-exported here; the modules, by layer:
 //! - [`model`]: points, shapes and exact segment and closest-approach tests
-//!   ([`model::geometry`]); the grid, static areas, weather and traffic
-//!   ([`model::airspace`]); the 8/16/32 move directions and their cell
-//!   footprints ([`model::moves`]);
+//!   ([`model::geometry`]); the grid ([`model::grid`]); static areas and
+//!   weather ([`model::airspace`]); other aircraft ([`model::traffic`]); the
+//!   8/16/32 move directions and their cell footprints ([`model::moves`]);
 //! - [`scenario`]: the TOML scenario format, its validation and a builder;
 //! - [`rules`]: the rules a move must obey and the cost model;
 //! - [`heuristic`]: H in closed form, and around the static obstacles by a
@@ -84,7 +84,7 @@ pub mod scenario;
 pub mod search;
 pub mod simulation;
 
-pub use error::{Error, Result};
+pub use error::{Error, FormatError, LoadError, Result, SetupError};
 pub use load::open;
 pub use model::airspace::{Area, AreaKind, CellId, Grid, Motion, Traffic, Weather};
 pub use model::geometry::{Shape, Vec2, v2};

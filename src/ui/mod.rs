@@ -1,10 +1,10 @@
 //! The terminal UI, on top of the planning core, in the Elm shape: the
 //! state in [`app`], the messages in [`Action`], `update` in [`update()`]
-//! (which returns an [`Effect`] instead of doing I/O), the effects performed
-//! by [`dispatch`], the key table in [`keymap`], a pure [`render`](mod@render) of the state
-//! into a Buffer, and the look of each layer in [`theme`]. This module owns
-//! the terminal: it sets it up, runs the event loop, and restores it on
-//! every exit path, a panic included.
+//! (which returns an [`Effect`] instead of doing I/O), the effects
+//! performed by [`dispatch`], the key table in [`keymap`], a pure
+//! [`render`](mod@render) of the state into a Buffer, and the look of each
+//! layer in [`theme`]. This module owns the terminal: it sets it up, runs
+//! the event loop, and restores it on every exit path, a panic included.
 
 mod action;
 pub mod app;

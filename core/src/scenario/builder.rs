@@ -95,11 +95,15 @@ impl Scenario {
     }
 
     /// A builder that starts from this scenario, to change some of it and
-    /// validate the result.
+    /// validate the result. A time slot width that is the default for the
+    /// cell size and speed stays the default: it follows a new speed.
     pub fn to_builder(&self) -> ScenarioBuilder {
+        let default_step =
+            Scenario::default_time_step_s(self.grid.cell_nmi, self.aircraft.speed_kt);
         ScenarioBuilder {
             scenario: self.clone(),
-            time_step_s: Some(self.search.time_step_s),
+            time_step_s: (self.search.time_step_s != default_step)
+                .then_some(self.search.time_step_s),
         }
     }
 }
@@ -235,6 +239,18 @@ mod tests {
     fn an_existing_scenario_builds_back_to_itself() {
         let case1 = Scenario::from_toml("case1", CASE1_TOML).unwrap();
         assert_eq!(case1.to_builder().build().unwrap(), case1);
+    }
+
+    #[test]
+    fn a_default_time_step_follows_the_speed_and_a_set_one_stays() {
+        let case1 = Scenario::from_toml("case1", CASE1_TOML).unwrap();
+        let slower = case1.to_builder().speed_kt(225.0).build().unwrap();
+        let want = Scenario::default_time_step_s(case1.grid.cell_nmi, 225.0);
+        assert_eq!(slower.search.time_step_s, want);
+        assert_ne!(want, case1.search.time_step_s);
+        let set = case1.to_builder().time_step_s(3.0).build().unwrap();
+        let kept = set.to_builder().speed_kt(225.0).build().unwrap();
+        assert_eq!(kept.search.time_step_s, 3.0);
     }
 
     #[test]

@@ -36,8 +36,11 @@ pub const CASE1_TOML: &str = include_str!("../../../scenarios/case1.toml");
 
 /// A validated scenario: from a file ([`Scenario::load`],
 /// [`Scenario::from_toml`]) or built in code ([`Scenario::builder`]), never
-/// by a struct literal outside this crate, so that every scenario has passed
-/// the checks.
+/// by a struct literal outside this crate. Its fields may be read and
+/// changed, but a change is not checked: to change a scenario and have it
+/// checked again, use [`Scenario::to_builder`] and
+/// [`build`](ScenarioBuilder::build) (a gate moved off the grid by hand
+/// makes [`crate::rules::Rules::for_scenario`] panic).
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct Scenario {
