@@ -71,7 +71,6 @@
 #![warn(missing_docs)]
 
 pub mod error;
-mod file;
 pub mod heuristic;
 pub mod load;
 pub mod model;
@@ -79,6 +78,7 @@ pub mod movingai;
 pub mod plan;
 mod queue;
 pub mod random;
+mod read;
 pub mod rules;
 pub mod scenario;
 pub mod search;

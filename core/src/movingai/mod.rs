@@ -63,7 +63,7 @@ fn err<T, E: From<FormatError>>(
 /// A file's name (for errors) and its text.
 fn read_text(path: &Path) -> Result<(String, String), Error> {
     let name = path.display().to_string();
-    let bytes = crate::file::read(path)?;
+    let bytes = crate::read::read_file(path)?;
     match String::from_utf8(bytes) {
         Ok(text) => Ok((name, text)),
         Err(e) => {

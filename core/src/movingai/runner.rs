@@ -92,11 +92,6 @@ impl Runner {
         &self.rules.grid
     }
 
-    /// Whether the search runs with H = 0.
-    pub fn is_dijkstra(&self) -> bool {
-        self.search.is_dijkstra()
-    }
-
     /// When jump point search is used ([`JumpPoints::Auto`] by default,
     /// as in every plan; the benchmarks time the plain search and jump
     /// points apart).

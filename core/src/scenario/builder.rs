@@ -2,7 +2,7 @@
 //! [`build`](ScenarioBuilder::build) runs the checks a scenario file gets,
 //! so that code cannot make a scenario that the planner would reject later.
 
-use super::file::FileScenario;
+use super::file::{self, FileScenario};
 use super::{Aircraft, CostWeights, Limits, Scenario, SearchSettings, Update};
 use crate::error::Error;
 use crate::model::airspace::{Area, Grid, Traffic, Weather};
@@ -74,16 +74,20 @@ impl Scenario {
                 limits: Limits {
                     amax_deg: 180.0,
                     dmax_nmi: None,
-                    separation_nmi: 5.0,
+                    separation_nmi: file::default_separation(),
                 },
+                // The file's defaults, where a file may leave a value out.
                 cost: CostWeights {
-                    turn_weight: 0.01,
-                    deviation_weight: 0.02,
+                    turn_weight: file::default_turn_weight(),
+                    deviation_weight: file::default_deviation_weight(),
                 },
                 search: SearchSettings {
+                    // `file::default_neighborhood()`, as a type (the test
+                    // `defaults_are_those_of_a_file` holds them equal).
                     neighborhood: Neighborhood::N16,
+                    // Worked out in `build` from the cell size and speed.
                     time_step_s: 0.0,
-                    time_slots: 8,
+                    time_slots: file::default_time_slots(),
                 },
                 restricted: Vec::new(),
                 weather: Vec::new(),
@@ -212,8 +216,8 @@ impl ScenarioBuilder {
                 file: format!("scenario `{}` (built in code)", self.scenario.name),
                 line: 0,
                 column: 0,
-                field: Some(super::error::format_path(&inv.path)),
-                message: super::error::one_line(&inv.message),
+                field: Some(super::path::format_path(&inv.path)),
+                message: super::path::one_line(&inv.message),
             }
             .into()
         })

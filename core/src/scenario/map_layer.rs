@@ -1,7 +1,7 @@
 //! The map layer of a scenario file: rows of `.`, `#` and `~` drawn as text,
 //! read into the cells of the restricted area and of the weather they mark.
 
-use super::error::{At, Invalid};
+use super::path::{At, Invalid};
 use crate::model::airspace::Grid;
 
 /// Reads the map layer: rows of `.`, `#` and `~`, northernmost first. Blank

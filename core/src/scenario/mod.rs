@@ -9,9 +9,9 @@
 //! column.
 
 mod builder;
-mod error;
 mod file;
 mod map_layer;
+mod path;
 mod span;
 mod validate;
 
@@ -150,7 +150,7 @@ impl Scenario {
     /// Fails with [`Error::Read`] when it cannot be read, else with
     /// [`Error::Scenario`] saying where and what was expected.
     pub fn load(path: &Path) -> Result<Scenario, Error> {
-        let bytes = crate::file::read(path)?;
+        let bytes = crate::read::read_file(path)?;
         Scenario::from_bytes(&path.display().to_string(), &bytes)
     }
 

@@ -2,7 +2,7 @@
 //! value, found from its path in the parsed document (`toml_edit`), and the
 //! field at a byte offset, for the errors of the serde pass.
 
-use super::error::{Invalid, Seg, format_path, one_line};
+use super::path::{Invalid, Seg, format_path, one_line};
 use crate::error::LoadError;
 
 /// The error of the serde pass. The toml crate gives the span of the

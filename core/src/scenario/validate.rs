@@ -2,9 +2,9 @@
 //! be, and the domain types built from the file types. A check that fails
 //! names the field by its path ([`At`]).
 
-use super::error::{At, Invalid};
 use super::file::*;
 use super::map_layer::parse_map;
+use super::path::{At, Invalid};
 use super::{
     Aircraft, CostWeights, Limits, MAX_GRID_SIDE, MAX_TIME_SLOTS, Scenario, SearchSettings, Update,
 };
