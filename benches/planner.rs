@@ -291,7 +291,7 @@ fn headings_peer(
 ) -> (Option<f64>, u64) {
     // A state: the cell and the index of the move that reached it (D for
     // the start, which has none).
-    let d = rules.moves.len() as u8;
+    let d = rules.moves().len() as u8;
     let expanded = Cell::new(0u64);
     if afresh {
         reverse.borrow_mut().reset(rules);
@@ -321,7 +321,7 @@ fn headings_peer(
 fn headings_all(c: &mut Criterion) {
     for (n, seed) in [(256u32, 1u64), (1024, 2)] {
         let s = headings_scenario(n, seed);
-        let rules = Rules::for_scenario(&s);
+        let rules = Rules::for_scenario(&s).unwrap();
         let mut search = Search::new(rules.clone(), SearchOptions::default()).expect("search");
         let ours = search.run().expect("a route");
         let our_exp = search.stats().expanded;
@@ -399,7 +399,7 @@ fn traffic_all(c: &mut Criterion) {
     use skyroute::ui::{Action, app::App, update};
     let case1 = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).unwrap();
     for (name, s) in [("traffic/case1", case1), ("traffic/20-aircraft", crowded())] {
-        let rules = Rules::for_scenario(&s);
+        let rules = Rules::for_scenario(&s).unwrap();
         let mut search = Search::new(rules.clone(), SearchOptions::default()).expect("search");
         assert!(search.run().is_some(), "{name} has a route");
         let exp = search.stats().expanded;

@@ -11,7 +11,7 @@ use skyroute_core::search::SearchOptions;
 
 fn main() -> Result<(), skyroute_core::error::Error> {
     let scenario = Scenario::from_toml("case1.toml", CASE1_TOML)?;
-    let rules = Rules::for_scenario(&scenario);
+    let rules = Rules::for_scenario(&scenario)?;
     let p = plan(&rules, SearchOptions::default())?;
     let found = match &p.outcome {
         PlanOutcome::Found(found) => found,

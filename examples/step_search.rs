@@ -9,8 +9,8 @@ use skyroute_core::search::{Outcome, Search, SearchOptions, Step};
 
 fn main() -> Result<(), skyroute_core::error::Error> {
     let scenario = Scenario::from_toml("case1.toml", CASE1_TOML)?;
-    let rules = Rules::for_scenario(&scenario);
-    let grid = rules.grid;
+    let rules = Rules::for_scenario(&scenario)?;
+    let grid = *rules.grid();
     let mut search = Search::new(rules, SearchOptions::default())?;
     let mut n = 0;
     loop {

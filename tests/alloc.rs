@@ -60,7 +60,10 @@ fn replanning_allocates_nothing_once_the_buffers_exist() {
     let case1 = Scenario::from_toml("case1", CASE1_TOML).unwrap();
     let mut tighter = case1.clone();
     tighter.limits.amax_deg = 30.0;
-    let queries = [Rules::for_scenario(&case1), Rules::for_scenario(&tighter)];
+    let queries = [
+        Rules::for_scenario(&case1).unwrap(),
+        Rules::for_scenario(&tighter).unwrap(),
+    ];
     let mut search = Search::new(queries[0].clone(), SearchOptions::default()).unwrap();
     // The first round sizes the buffers.
     let mut first = Vec::with_capacity(2);
@@ -104,7 +107,7 @@ fn plans_allocate_only_their_routes_once_the_buffers_exist() {
         cells.join(", ")
     );
     let s = Scenario::from_toml("cells", &text).unwrap();
-    let rules = Rules::for_scenario(&s);
+    let rules = Rules::for_scenario(&s).unwrap();
     for jump in [true, false] {
         let mut search = Search::new(rules.clone(), SearchOptions::default()).unwrap();
         search.set_jump_points(if jump {

@@ -89,6 +89,21 @@ fn place_line(line: usize) -> String {
 #[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SetupError {
+    /// A value the rules rely on is not what a validated scenario has: a
+    /// scenario changed in code after it was built.
+    #[error("{field}: {message}")]
+    Invalid {
+        /// The field's path, such as `aircraft.start`.
+        field: String,
+        /// What was expected, and what was found.
+        message: String,
+    },
+    /// Rules asked for on a compiled airspace that is not the scenario's
+    /// ([`crate::rules::CompiledAirspace::fits`]).
+    #[error(
+        "the compiled airspace is not the scenario's (its grid, neighbourhood, areas or static weather differ)"
+    )]
+    OtherAirspace,
     /// More states (cells x headings x time slots) than a search may hold.
     #[error(
         "the state space has {states} states, more than the {max} a search may hold: use fewer move directions, fewer time slots or a coarser grid"

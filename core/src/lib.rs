@@ -36,7 +36,7 @@
 //! use skyroute_core::{CASE1_TOML, PlanOutcome, Rules, Scenario, SearchOptions, plan};
 //!
 //! let scenario = Scenario::from_toml("case1.toml", CASE1_TOML).unwrap();
-//! let rules = Rules::for_scenario(&scenario);
+//! let rules = Rules::for_scenario(&scenario).unwrap();
 //! let p = plan(&rules, SearchOptions::default()).unwrap();
 //! let PlanOutcome::Found(found) = &p.outcome else {
 //!     panic!("case 1 has a route");
@@ -54,7 +54,7 @@
 //! ```
 //! use skyroute_core::{CASE1_TOML, Rules, Scenario, Search, SearchOptions, Step};
 //!
-//! let rules = Rules::for_scenario(&Scenario::from_toml("case1", CASE1_TOML).unwrap());
+//! let rules = Rules::for_scenario(&Scenario::from_toml("case1", CASE1_TOML).unwrap()).unwrap();
 //! let mut search = Search::new(rules, SearchOptions::default()).unwrap();
 //! let mut steps = 0;
 //! loop {
@@ -93,7 +93,7 @@ pub use plan::{
     FoundRoute, NoRoute, Plan, PlanOutcome, Relaxations, Separation, plan, plan_with, relaxations,
 };
 pub use random::{RandomSpec, random_scenario};
-pub use rules::{Rule, Rules, Terms};
+pub use rules::{CompiledAirspace, Rule, Rules, Terms};
 pub use scenario::{
     Aircraft, CASE1_TOML, CostWeights, Limits, Scenario, ScenarioBuilder, SearchSettings, Update,
 };

@@ -213,9 +213,9 @@ pub fn relaxations(rules: &Rules, options: SearchOptions) -> Result<Relaxations,
 
     // Amax: the set of allowed routes changes only at the turn angles that
     // moves can make (and, for the first move, the initial heading's).
-    let mut candidates = rules.moves.distinct_turns();
+    let mut candidates = rules.moves().distinct_turns();
     if rules.initial_heading_deg.is_some() {
-        candidates.extend((0..rules.moves.len()).map(|d| rules.turn(None, d)));
+        candidates.extend((0..rules.moves().len()).map(|d| rules.turn(None, d)));
     }
     candidates.retain(|&a| a > rules.limits.amax_deg);
     candidates.sort_by(f64::total_cmp);
@@ -234,7 +234,7 @@ pub fn relaxations(rules: &Rules, options: SearchOptions) -> Result<Relaxations,
         let mut r = rules.clone();
         r.limits.dmax_nmi = None;
         if feasible(r)? {
-            let mut devs: Vec<f64> = (0..rules.grid.cell_count() as CellId)
+            let mut devs: Vec<f64> = (0..rules.grid().cell_count() as CellId)
                 .map(|c| rules.deviation(c))
                 .filter(|&d| d > dmax)
                 .collect();
@@ -287,7 +287,7 @@ mod tests {
 
     fn plan_of(toml: &str) -> Plan {
         let s = Scenario::from_toml("test", toml).unwrap();
-        plan(&Rules::for_scenario(&s), SearchOptions::default()).unwrap()
+        plan(&Rules::for_scenario(&s).unwrap(), SearchOptions::default()).unwrap()
     }
 
     #[test]
@@ -311,7 +311,8 @@ mod tests {
     fn a_plan_with_a_route_holds_its_terms_and_closest_approach() {
         let rules = Rules::for_scenario(
             &Scenario::from_toml("case1", crate::scenario::CASE1_TOML).unwrap(),
-        );
+        )
+        .unwrap();
         let p = plan(&rules, SearchOptions::default()).unwrap();
         let PlanOutcome::Found(found) = &p.outcome else {
             panic!("case 1 has a route");

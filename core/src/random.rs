@@ -67,7 +67,7 @@ pub fn random_scenario(spec: &RandomSpec) -> Option<Scenario> {
         // Round-trip through the file format so that what is printed is
         // exactly what `plan` will read, and the gates are validated.
         let s = Scenario::from_toml("random", &s.to_toml()).ok()?;
-        let p = plan(&Rules::for_scenario(&s), SearchOptions::default()).ok()?;
+        let p = plan(&Rules::for_scenario(&s).ok()?, SearchOptions::default()).ok()?;
         p.found().then_some(s)
     })
 }

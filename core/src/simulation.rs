@@ -13,7 +13,7 @@ use crate::error::Error;
 use crate::model::airspace::{CellId, Traffic, Weather};
 use crate::model::geometry::{TOUCH_EPS, Vec2, heading_deg};
 use crate::plan::{Separation, plan_with};
-use crate::rules::Rules;
+use crate::rules::{CompiledAirspace, Rules};
 use crate::scenario::{Scenario, Update};
 use crate::search::{Search, SearchOptions};
 use std::time::Duration;
@@ -97,7 +97,7 @@ impl Simulator {
     /// Plans the scenario (with its limits as they are) at t = 0.
     /// Fails only when the state space is too large for the search.
     pub fn new(s: &Scenario, options: SearchOptions) -> Result<Simulator, Error> {
-        let rules = Rules::for_scenario(s);
+        let rules = Rules::for_scenario(s)?;
         let mut search = Search::new(rules.clone(), options)?;
         let first = plan_with(&mut search, rules.clone())?;
         let replans = vec![Replan {
@@ -227,12 +227,18 @@ impl Simulator {
         if i + 1 >= self.cells.len() {
             return Ok(());
         }
-        let s = &self.scenario;
-        let mut r = Rules::with_forecast(s, &e.weather, &e.traffic, s.search.neighborhood);
+        // The world in force: the scenario with the forecast replaced.
+        let world = Scenario {
+            weather: e.weather.clone(),
+            traffic: e.traffic.clone(),
+            ..self.scenario.clone()
+        };
+        let airspace = CompiledAirspace::reuse_or_compile(self.search.rules().airspace(), &world)?;
+        let mut r = Rules::on(airspace, &world)?;
         r.start = self.cells[i];
         r.t0 = self.times[i];
         if i > 0 {
-            let d = r.grid.centre(self.cells[i]) - r.grid.centre(self.cells[i - 1]);
+            let d = r.grid().centre(self.cells[i]) - r.grid().centre(self.cells[i - 1]);
             r.initial_heading_deg = Some(heading_deg(d));
         }
         let p = plan_with(&mut self.search, r)?;

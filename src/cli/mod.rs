@@ -327,17 +327,22 @@ pub fn run(cli: Cli) -> ExitCode {
             if let Err(e) = apply_overrides(&mut s, amax, dmax.as_deref(), sep, neighborhood) {
                 return usage_error(e);
             }
-            let rules = Rules::for_scenario(&s);
+            let in_file =
+                |e: &dyn std::fmt::Display| usage_error(format!("{}: {e}", file.display()));
+            let rules = match Rules::for_scenario(&s) {
+                Ok(r) => r,
+                Err(e) => return in_file(&e),
+            };
             let p = match plan(&rules, search_options(dijkstra)) {
                 Ok(p) => p,
-                Err(e) => return usage_error(e.to_string()),
+                Err(e) => return in_file(&e),
             };
             let relax = if p.found() {
                 None
             } else {
                 match relaxations(&rules, search_options(dijkstra)) {
                     Ok(r) => Some(r),
-                    Err(e) => return usage_error(e.to_string()),
+                    Err(e) => return in_file(&e),
                 }
             };
             let mut out = match format {
@@ -378,7 +383,7 @@ pub fn run(cli: Cli) -> ExitCode {
             };
             let f = match fly(&s, search_options(dijkstra)) {
                 Ok(f) => f,
-                Err(e) => return usage_error(e.to_string()),
+                Err(e) => return usage_error(format!("{}: {e}", file.display())),
             };
             match format {
                 FlyFormat::Text => print!("{}", report::flight_text(&f, &s.name)),

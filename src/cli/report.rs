@@ -42,7 +42,7 @@ fn relax_json(relax: &Relaxations) -> Value {
 
 /// The plan as the JSON object documented in the README.
 pub fn plan_json(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: &str) -> Value {
-    let g = &rules.grid;
+    let g = &rules.grid();
     let start = g.centre(rules.start);
     let goal = g.centre(rules.goal);
     let mut v = json!({
@@ -65,7 +65,7 @@ pub fn plan_json(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
         })),
         "min_separation_nmi": plan.min_separation().map(|s| s.distance_nmi),
         "limits": limits_json(rules),
-        "neighborhood": rules.moves.len(),
+        "neighborhood": rules.moves().len(),
         "search": {
             "expanded": plan.stats.expanded,
             "pushed": plan.stats.pushed,
@@ -134,7 +134,7 @@ fn track_lines(
 /// The plan for people.
 pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: &str) -> String {
     let mut s = String::new();
-    let g = &rules.grid;
+    let g = &rules.grid();
     let (sc, sr) = g.col_row(rules.start);
     let (gc, gr) = g.col_row(rules.goal);
     let _ = writeln!(s, "scenario: {name}");
@@ -147,7 +147,7 @@ pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
             .dmax_nmi
             .map_or("none".to_string(), |d| format!("{d} nmi")),
         rules.limits.separation_nmi,
-        rules.moves.len()
+        rules.moves().len()
     );
     let _ = writeln!(s, "from cell ({sc}, {sr}) to cell ({gc}, {gr})");
     match (plan.route(), plan.terms()) {

@@ -6,7 +6,7 @@ use crate::error::Error;
 use skyroute_core::model::airspace::{CellId, Weather};
 use skyroute_core::model::geometry::Vec2;
 use skyroute_core::plan::{NoRoute, Plan, PlanOutcome, Relaxations, relaxations};
-use skyroute_core::rules::Rules;
+use skyroute_core::rules::{CompiledAirspace, Rules};
 use skyroute_core::scenario::Scenario;
 use skyroute_core::search::{JumpPoints, Outcome, Search, SearchOptions, Step};
 use skyroute_core::simulation::Simulator;
@@ -132,7 +132,7 @@ pub const ANIMATION_STEPS: u64 = 25;
 impl App {
     /// A new app on a scenario, planned at once.
     pub fn new(scenario: Scenario, source: Option<PathBuf>) -> Result<App, Error> {
-        let rules = Rules::for_scenario(&scenario);
+        let rules = Rules::for_scenario(&scenario).map_err(skyroute_core::Error::from)?;
         let mut search = Search::new(rules.clone(), SearchOptions::default())?;
         // The map shows what a step shows: every state A* expands.
         search.set_jump_points(JumpPoints::Off);
@@ -297,12 +297,16 @@ impl App {
 
     /// The rules of a scenario that is to replace the current one, if the
     /// planner can search it (its state space fits); if not, says why and
-    /// the caller keeps what it has. What the two scenarios share of the
-    /// airspace is not compiled again ([`Rules::for_scenario_after`]).
+    /// the caller keeps what it has. When the airspace is the same (a limit
+    /// changed, a gate moved), the compiled one is shared, not compiled
+    /// again ([`CompiledAirspace::reuse_or_compile`]).
     pub(in crate::ui) fn rules_for(&mut self, s: &Scenario) -> Option<Rules> {
-        let rules = Rules::for_scenario_after(s, (&self.scenario, &self.rules));
-        match Search::states_needed(&rules) {
-            Ok(_) => Some(rules),
+        let rules = CompiledAirspace::reuse_or_compile(self.rules.airspace(), s)
+            .and_then(|airspace| Rules::on(airspace, s))
+            .map_err(skyroute_core::Error::from)
+            .and_then(|rules| Search::states_needed(&rules).map(|_| rules));
+        match rules {
+            Ok(rules) => Some(rules),
             Err(e) => {
                 self.message = Some(format!("{e} (kept the current scenario)"));
                 None

@@ -17,7 +17,7 @@ fn load(name: &str) -> Scenario {
 }
 
 fn plan_of(s: &Scenario) -> Plan {
-    plan(&Rules::for_scenario(s), SearchOptions::default()).expect("search set-up")
+    plan(&Rules::for_scenario(s).unwrap(), SearchOptions::default()).expect("search set-up")
 }
 
 fn cost(p: &Plan) -> f64 {
@@ -95,7 +95,7 @@ fn tight_amax_binds() {
 #[test]
 fn tight_dmax_binds() {
     let s = load("tight_dmax.toml");
-    let rules = Rules::for_scenario(&s);
+    let rules = Rules::for_scenario(&s).unwrap();
     let max_dev = |p: &Plan| {
         p.route()
             .unwrap()
@@ -129,7 +129,7 @@ fn crossing_intruder_binds_between_waypoints() {
 #[test]
 fn no_route_says_why_and_what_would_help() {
     let s = load("no_route.toml");
-    let rules = Rules::for_scenario(&s);
+    let rules = Rules::for_scenario(&s).unwrap();
     let p = plan(&rules, SearchOptions::default()).unwrap();
     assert!(!p.found());
     assert!(p.stats.rejected_by(skyroute_core::rules::Rule::Dmax) > 0);

@@ -224,7 +224,7 @@ fn random_is_reproducible_and_plannable() {
     assert_eq!(s.weather.len(), 2);
     assert_eq!(s.traffic.len(), 3);
     let p = skyroute_core::plan::plan(
-        &skyroute_core::rules::Rules::for_scenario(&s),
+        &skyroute_core::rules::Rules::for_scenario(&s).unwrap(),
         SearchOptions::default(),
     )
     .unwrap();

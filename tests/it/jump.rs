@@ -58,7 +58,7 @@ fn same_as_plain(
     let Some(sc) = scenario(cols, rows, &blocked, start, goal) else {
         return Err(TestCaseError::reject("a gate on a blocked cell"));
     };
-    let rules = Rules::for_scenario(&sc);
+    let rules = Rules::for_scenario(&sc).unwrap();
     let mut plain = Search::new(rules.clone(), SearchOptions::default()).unwrap();
     plain.set_jump_points(JumpPoints::Off);
     let mut jumping = Search::new(rules.clone(), SearchOptions::default()).unwrap();
@@ -77,7 +77,7 @@ fn same_as_plain(
         for w in b.cells.windows(2) {
             let ((c0, r0), (c1, r1)) = (sc.grid.col_row(w[0]), sc.grid.col_row(w[1]));
             let dir = rules
-                .moves
+                .moves()
                 .index_of(c1 as i32 - c0 as i32, r1 as i32 - r0 as i32);
             prop_assert!(
                 dir.is_some(),
@@ -130,7 +130,11 @@ proptest! {
 #[test]
 fn jumping_is_off_where_it_would_not_be_exact() {
     let case1 = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).unwrap();
-    let search = Search::new(Rules::for_scenario(&case1), SearchOptions::default()).unwrap();
+    let search = Search::new(
+        Rules::for_scenario(&case1).unwrap(),
+        SearchOptions::default(),
+    )
+    .unwrap();
     assert!(!search.can_jump(), "16 directions, headings, traffic");
     let mut s = case1.clone();
     s.search.neighborhood = skyroute_core::model::moves::Neighborhood::N8;
@@ -142,7 +146,7 @@ fn jumping_is_off_where_it_would_not_be_exact() {
     s.weather.clear();
     // Still a rectangle and a polygon: shapes, not cells.
     assert!(
-        !Search::new(Rules::for_scenario(&s), SearchOptions::default())
+        !Search::new(Rules::for_scenario(&s).unwrap(), SearchOptions::default())
             .unwrap()
             .can_jump()
     );
@@ -153,7 +157,11 @@ fn plans_jump_only_where_enough_cells_are_open() {
     // A cell is open when it and its eight neighbours are free (the grid's
     // edge is not): an empty 10 x 10 grid has its 8 x 8 inner cells open.
     let empty = scenario(10, 10, &[false; 100], (0, 0), (9, 9)).unwrap();
-    let search = Search::new(Rules::for_scenario(&empty), SearchOptions::default()).unwrap();
+    let search = Search::new(
+        Rules::for_scenario(&empty).unwrap(),
+        SearchOptions::default(),
+    )
+    .unwrap();
     let bits = search.rules().static_obstacles().jump_bits();
     assert_eq!(bits.open_share(), 0.64);
     assert!(bits.pays() && search.will_jump());
@@ -161,7 +169,8 @@ fn plans_jump_only_where_enough_cells_are_open() {
     // free cell has a blocked neighbour, or the edge; none is open.
     let dotted: Vec<bool> = (0..100).map(|i| i % 3 == 1 && i / 10 % 3 == 1).collect();
     let sc = scenario(10, 10, &dotted, (0, 0), (9, 9)).unwrap();
-    let mut search = Search::new(Rules::for_scenario(&sc), SearchOptions::default()).unwrap();
+    let mut search =
+        Search::new(Rules::for_scenario(&sc).unwrap(), SearchOptions::default()).unwrap();
     let share = search.rules().static_obstacles().jump_bits().open_share();
     assert_eq!(share, 0.0);
     assert!(share < skyroute_core::search::jump::OPEN_SHARE_TO_JUMP);
@@ -174,7 +183,7 @@ fn plans_jump_only_where_enough_cells_are_open() {
     let mut outcome = |when| {
         search.set_jump_points(when);
         let will = search.will_jump();
-        search.reset(Rules::for_scenario(&sc)).unwrap();
+        search.reset(Rules::for_scenario(&sc).unwrap()).unwrap();
         let route = search.run().expect("a route");
         (will, route.cost, search.stats().expanded)
     };

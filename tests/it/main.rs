@@ -21,10 +21,12 @@
 //! installs a counting global allocator, which would serve every test here).
 
 mod cases;
+mod changed_in_code;
 mod cli;
 mod e2e_tmux;
 mod jump;
 mod layout;
+mod map_gates;
 mod movingai;
 mod properties;
 mod reuse;

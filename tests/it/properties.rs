@@ -43,7 +43,7 @@ fn run(s: &Scenario, heuristic: Heuristic) -> Plan {
         heuristic,
         ..SearchOptions::default()
     };
-    plan(&Rules::for_scenario(s), options).expect("small state space")
+    plan(&Rules::for_scenario(s).unwrap(), options).expect("small state space")
 }
 
 /// The route of a plan, if any, passes the checker, and the figures agree.
@@ -172,7 +172,7 @@ proptest! {
         let slots = Slots {
             step_s: s.search.time_step_s,
             slots: s.search.time_slots as usize,
-            quantum_nmi: Rules::for_scenario(&s).table.quantum_nmi(),
+            quantum_nmi: Rules::for_scenario(&s).unwrap().table().quantum_nmi(),
         };
         let reference = naive_dijkstra(&ck, slots);
         let ref_cost = reference.as_ref().map(|r| r.cost);
@@ -213,8 +213,8 @@ fn broken_of(rule: Rule) -> Broken {
 /// checks before it), a move it accepts breaks none.
 fn assert_move_verdicts(s: &Scenario, text: &str) -> Result<(), TestCaseError> {
     let ck = Checker::new(s);
-    let rules = Rules::for_scenario(s);
-    let dirs: Vec<(i32, i32)> = rules.moves.moves.iter().map(|m| (m.dx, m.dy)).collect();
+    let rules = Rules::for_scenario(s).unwrap();
+    let dirs: Vec<(i32, i32)> = rules.moves().moves.iter().map(|m| (m.dx, m.dy)).collect();
     let mut search = Search::new(rules, SearchOptions::default()).expect("small state space");
     let mut steps = 0;
     while let Step::Expanded(e) = search.step() {
@@ -322,11 +322,11 @@ position = [4.33528974193028, 1.9279562137009258]
 velocity_kt = [0.0, -216.80381807538544]"#,
     );
     let ck = Checker::new(&s);
-    let rules = Rules::for_scenario(&s);
+    let rules = Rules::for_scenario(&s).unwrap();
     let slots = Slots {
         step_s: s.search.time_step_s,
         slots: s.search.time_slots as usize,
-        quantum_nmi: rules.table.quantum_nmi(),
+        quantum_nmi: rules.table().quantum_nmi(),
     };
     let reference = naive_dijkstra(&ck, slots).expect("a route");
     let planned = plan(&rules, SearchOptions::default())
@@ -441,24 +441,24 @@ fn checker_catches_a_node_beyond_dmax() {
 
 #[test]
 fn checker_catches_loss_of_separation_between_nodes() {
-    // The plane flies east along y = 1.5 at 1 nmi/s, nodes at x = 0.5, 1.5, ...
-    // The other aircraft flies north along x = 1 at 1 nmi/s and is at
-    // (1, 1.5) at t = 0.5 s, exactly where the plane is then: between
-    // nodes. At every node it is at least 0.707 nmi away.
+    // The plane flies east along y = 1.5 at 0.5 nmi/s, nodes at x = 0.5,
+    // 1.5, ... (t = 0, 2, ...). The other aircraft flies north along x = 1
+    // at 0.5 nmi/s and is at (1, 1.5) at t = 1 s, exactly where the plane
+    // is then: between nodes. At every node it is at least 0.707 nmi away.
     let header = "[grid]\ncols = 5\nrows = 3\ncell_nmi = 1.0\n\
-         [aircraft]\nstart = [0.5, 1.5]\ngoal = [4.5, 1.5]\nspeed_kt = 3600.0\n\
+         [aircraft]\nstart = [0.5, 1.5]\ngoal = [4.5, 1.5]\nspeed_kt = 1800.0\n\
          [limits]\namax_deg = 180.0\nseparation_nmi = 0.6\n[search]\nneighborhood = 8\n";
     for traffic in [
-        "position = [1.0, 1.0]\nvelocity_kt = [0.0, 3600.0]",
-        "track = [[1.0, 0.0, -1.0], [1.0, 2.0, 1.0], [1.0, 9.0, 8.0]]",
+        "position = [1.0, 1.0]\nvelocity_kt = [0.0, 1800.0]",
+        "track = [[1.0, 0.0, -2.0], [1.0, 2.0, 2.0], [1.0, 9.0, 16.0]]",
     ] {
         let s = scenario(&format!("{header}[[traffic]]\n{traffic}\n"));
         let ck = Checker::new(&s);
         let route = ids(&s, &[(0, 1), (1, 1), (2, 1), (3, 1), (4, 1)]);
-        // At the nodes (t = 0, 1, 2, ...) separation holds.
+        // At the nodes (t = 0, 2, 4, ...) separation holds.
         let x = &s.traffic[0];
         for (k, &cell) in route.iter().enumerate() {
-            let other = x.position_at(k as f64).expect("exists");
+            let other = x.position_at(2.0 * k as f64).expect("exists");
             assert!((s.grid.centre(cell) - other).norm() > 0.7, "node {k}");
         }
         let c = ck.check_route(&route);
@@ -471,14 +471,14 @@ fn checker_catches_loss_of_separation_between_nodes() {
     for sep in ["0.6", "0.7"] {
         let h = header.replace("separation_nmi = 0.6", &format!("separation_nmi = {sep}"));
         let s = scenario(&format!(
-            "{h}[[traffic]]\nposition = [0.5, 0.8]\nvelocity_kt = [3600.0, 0.0]\n"
+            "{h}[[traffic]]\nposition = [0.5, 0.8]\nvelocity_kt = [1800.0, 0.0]\n"
         ));
         let c = Checker::new(&s).check_route(&ids(&s, &[(0, 1), (1, 1), (2, 1), (3, 1), (4, 1)]));
         assert!(c.ok(), "sep {sep}: {:?}", c.violations);
     }
     // A track that only starts after the plane has passed does not count.
     let s = scenario(&format!(
-        "{header}[[traffic]]\ntrack = [[1.0, 1.5, 10.0], [1.0, 2.0, 11.0]]\n"
+        "{header}[[traffic]]\ntrack = [[1.0, 1.5, 20.0], [1.0, 2.0, 22.0]]\n"
     ));
     let c = Checker::new(&s).check_route(&ids(&s, &[(0, 1), (1, 1), (2, 1), (3, 1), (4, 1)]));
     assert!(c.ok(), "{:?}", c.violations);
@@ -486,14 +486,14 @@ fn checker_catches_loss_of_separation_between_nodes() {
 
 #[test]
 fn checker_catches_moving_weather_where_it_is_when_flown() {
-    // A storm of radius 0.3 moving west at 1 nmi/s from (3.5, 1.5) at t = 0:
-    // the plane flying east at 1 nmi/s meets it around t = 1.4 s, on the
+    // A storm of radius 0.3 moving west at 0.5 nmi/s from (3.5, 1.5) at t =
+    // 0: the plane flying east at 0.5 nmi/s meets it around t = 2.8 s, on the
     // second segment, although at t = 0 the whole route is clear of it.
     let s = scenario(
         "[grid]\ncols = 5\nrows = 3\ncell_nmi = 1.0\n\
-         [aircraft]\nstart = [0.5, 1.5]\ngoal = [4.5, 2.5]\nspeed_kt = 3600.0\n\
+         [aircraft]\nstart = [0.5, 1.5]\ngoal = [4.5, 2.5]\nspeed_kt = 1800.0\n\
          [limits]\namax_deg = 180.0\n[search]\nneighborhood = 8\n\
-         [[weather]]\ncircle = { center = [3.5, 1.5], radius_nmi = 0.3 }\nvelocity_kt = [-3600.0, 0.0]\n",
+         [[weather]]\ncircle = { center = [3.5, 1.5], radius_nmi = 0.3 }\nvelocity_kt = [-1800.0, 0.0]\n",
     );
     let ck = Checker::new(&s);
     let c = ck.check_route(&ids(&s, &[(0, 1), (1, 1), (2, 1), (3, 1), (4, 2)]));
@@ -553,12 +553,12 @@ fn planner_checks_separation_when_start_is_goal() {
 fn planner_checks_a_one_point_track() {
     let s = scenario(
         "[grid]\ncols = 3\nrows = 1\ncell_nmi = 1.0\n\
-         [aircraft]\nstart = [0.5, 0.5]\ngoal = [2.5, 0.5]\nspeed_kt = 3600.0\n\
+         [aircraft]\nstart = [0.5, 0.5]\ngoal = [2.5, 0.5]\nspeed_kt = 1800.0\n\
          [limits]\namax_deg = 180.0\nseparation_nmi = 1.0\n\
-         [[traffic]]\ntrack = [[1.5, 0.5, 1.0]]\n",
+         [[traffic]]\ntrack = [[1.5, 0.5, 2.0]]\n",
     );
     let ck = Checker::new(&s);
-    // The only route flies through (1.5, 0.5) at t = 1 s, where the other
+    // The only route flies through (1.5, 0.5) at t = 2 s, where the other
     // aircraft is then.
     let only = ids(&s, &[(0, 0), (1, 0), (2, 0)]);
     assert!(ck.check_route(&only).has(Broken::Separation, Some(0)));

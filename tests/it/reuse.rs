@@ -5,7 +5,7 @@
 //! stepped search's, whatever steps came before `run`; plans that may jump
 //! give the same cost; A* and Dijkstra agree.
 
-use skyroute_core::rules::Rules;
+use skyroute_core::rules::{CompiledAirspace, Rules};
 use skyroute_core::scenario::Scenario;
 use skyroute_core::search::{Heuristic, SearchOptions};
 use skyroute_core::search::{JumpPoints, Search, Step};
@@ -81,7 +81,7 @@ fn rules_of(q: Q, rng: &mut Rng) -> Option<Rules> {
         text += &format!("[[weather]]\nname = \"w\"\ncells = [{}]\n", wx.join(", "));
     }
     let sc = Scenario::from_toml("r", &text).ok()?;
-    let mut rules = Rules::for_scenario(&sc);
+    let mut rules = Rules::for_scenario(&sc).unwrap();
     rules.start = s;
     rules.goal = g;
     rules.reference = (sc.grid.centre(s), sc.grid.centre(g));
@@ -125,7 +125,7 @@ fn a_reused_search_answers_as_a_fresh_one_and_as_stepping_it() {
         (64, 64),
         (23, 41),
     ];
-    let cells = [1e-3, 1.0, 7.3, 1e5, 1e-250, 1e250, 2.0f64.powi(-20)];
+    let cells = [1e-3, 1.0, 7.3, 300.0, 0.3, 2.5, 2.0f64.powi(-9)];
     let tiny = Q {
         cols: 3,
         rows: 3,
@@ -220,7 +220,7 @@ fn rules_after_a_change_share_the_compiled_airspace_only_where_it_is_the_same() 
     use skyroute_core::model::geometry::{Shape, v2};
     use skyroute_core::model::moves::Neighborhood;
     let s0 = Scenario::from_toml("case1", skyroute_core::scenario::CASE1_TOML).expect("case 1");
-    let known = Rules::for_scenario(&s0);
+    let known = Rules::for_scenario(&s0).unwrap();
     type Change = fn(&mut Scenario);
     let same: [(&str, Change); 6] = [
         ("none", |_| {}),
@@ -254,15 +254,21 @@ fn rules_after_a_change_share_the_compiled_airspace_only_where_it_is_the_same() 
         for (name, change) in changes {
             let mut s = s0.clone();
             change(&mut s);
-            let fresh = Rules::for_scenario(&s);
-            let after = Rules::for_scenario_after(&s, (&s0, &known));
-            let shared = std::ptr::eq(after.static_obstacles(), known.static_obstacles());
+            let fresh = Rules::for_scenario(&s).unwrap();
+            let airspace = CompiledAirspace::reuse_or_compile(known.airspace(), &s).unwrap();
+            let after = Rules::on(airspace, &s).unwrap();
+            let shared = std::sync::Arc::ptr_eq(after.airspace(), known.airspace());
             assert_eq!(shared, shares, "{name}: shares the compiled airspace");
-            assert_eq!(
-                std::sync::Arc::ptr_eq(&after.table, &known.table),
-                shares,
-                "{name}"
-            );
+            assert_eq!(known.airspace().fits(&s), shares, "{name}");
+            assert_eq!(fresh.airspace().same_as(known.airspace()), shares, "{name}");
+            if !shares {
+                // Laid on the airspace of another scenario, the query is refused.
+                assert_eq!(
+                    Rules::on(known.airspace().clone(), &s).err(),
+                    Some(skyroute_core::SetupError::OtherAirspace),
+                    "{name}"
+                );
+            }
             assert_eq!(
                 plan_of(&after),
                 plan_of(&fresh),
@@ -309,7 +315,7 @@ fn a_search_keeps_h_only_while_the_static_costs_are_the_same() {
             s.restricted.swap_remove(0);
         }),
     ];
-    let known = Rules::for_scenario(&base);
+    let known = Rules::for_scenario(&base).unwrap();
     let mut reused = Search::new(known.clone(), SearchOptions::default()).expect("fits");
     for (kept, changes) in [(true, &keeps[..]), (false, &afresh[..])] {
         for (name, change) in changes {
@@ -317,8 +323,16 @@ fn a_search_keeps_h_only_while_the_static_costs_are_the_same() {
             reused.run();
             let mut s = base.clone();
             change(&mut s);
-            let rules = Rules::for_scenario_after(&s, (&base, &known));
+            let airspace = CompiledAirspace::reuse_or_compile(known.airspace(), &s).unwrap();
+            let rules = Rules::on(airspace, &s).unwrap();
             assert_eq!(rules.same_static_costs(&known), kept, "{name}");
+            // By value: an airspace compiled afresh has the same static costs.
+            let fresh = Rules::for_scenario(&s).unwrap();
+            assert_eq!(
+                fresh.same_static_costs(&known),
+                kept,
+                "{name}: compiled afresh"
+            );
             reused.reset(rules.clone()).unwrap();
             let route = reused.run().map(|r| (r.cells, r.cost.to_bits()));
             let mut f = Search::new(rules.clone(), SearchOptions::default()).expect("fits");

@@ -307,7 +307,17 @@ const CASES: &[Case] = &[
     Case { name: "nan_in_a_gate", edits: &[Replace("goal = [19.0, 19.0]", "goal = [nan, 19.0]")],
         field: Some("aircraft.goal[0]"), at: Marker("nan"), says: &[] },
     Case { name: "zero_cell_size", edits: &[Replace("cell_nmi = 2.0", "cell_nmi = 0.0")],
-        field: Some("grid.cell_nmi"), at: Marker("0.0"), says: &["greater than 0"] },
+        field: Some("grid.cell_nmi"), at: Marker("0.0"), says: &["from 0.001 to 1000 nmi", "found 0"] },
+    Case { name: "huge_cell_size", edits: &[Replace("cell_nmi = 2.0", "cell_nmi = 1e155")],
+        field: Some("grid.cell_nmi"), at: Marker("1e155"), says: &["from 0.001 to 1000 nmi"] },
+    Case { name: "area_wider_than_the_earth", edits: &[Replace("cols = 10", "cols = 4096"), Replace("cell_nmi = 2.0", "cell_nmi = 10.0")],
+        field: Some("grid.cell_nmi"), at: Marker("10.0"), says: &["at most 21600 nmi across", "40960 nmi"] },
+    Case { name: "absurd_speed", edits: &[Replace("speed_kt = 450.0", "speed_kt = 1e300")],
+        field: Some("aircraft.speed_kt"), at: Marker("1e300"), says: &["at most 2000 kt"] },
+    Case { name: "huge_turn_weight", edits: &[Append("\n[cost]\nturn_weight = 1e20\n")],
+        field: Some("cost.turn_weight"), at: Marker("1e20"), says: &["from 0 to 1e6", "1e20"] },
+    Case { name: "overflowing_deviation_weight", edits: &[Append("\n[cost]\ndeviation_weight = 1e308\n")],
+        field: Some("cost.deviation_weight"), at: Marker("1e308"), says: &["from 0 to 1e6"] },
     Case { name: "zero_columns", edits: &[Replace("cols = 10", "cols = 0")],
         field: Some("grid.cols"), at: Marker("0\n"), says: &[] },
     Case { name: "negative_rows", edits: &[Replace("rows = 10", "rows = -3")],
@@ -681,7 +691,7 @@ fn shape_on_the_edge_of_the_area_is_fine() {
 fn start_equal_to_goal_is_a_zero_length_route() {
     let s = load(&with("goal = [19.0, 19.0]", "goal = [1.0, 1.0]"));
     assert_eq!(s.aircraft.start, s.aircraft.goal);
-    let rules = skyroute_core::rules::Rules::for_scenario(&s);
+    let rules = skyroute_core::rules::Rules::for_scenario(&s).unwrap();
     let plan = skyroute_core::plan::plan(&rules, SearchOptions::default()).expect("a small grid");
     let route = plan.into_route().expect("a route");
     assert_eq!(route.cells.len(), 1);

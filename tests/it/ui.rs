@@ -192,7 +192,7 @@ fn a_scenario_loaded_is_compiled_afresh_where_it_differs() {
         }),
     });
     update(&mut a, Action::Loaded(Ok(Box::new(s))));
-    let rules = skyroute_core::rules::Rules::for_scenario(a.scenario());
+    let rules = skyroute_core::rules::Rules::for_scenario(a.scenario()).unwrap();
     let fresh = skyroute_core::plan::plan(&rules, SearchOptions::default()).expect("plans");
     assert_eq!(
         a.plan().plan.route().map(|r| &r.cells),
@@ -298,7 +298,7 @@ fn amax_change_replans_and_keeps_a_ghost() {
     assert!((ghost.plan.terms().copied().unwrap().total - before).abs() < 1e-12);
     // The same planner as the command line.
     let p = skyroute_core::plan::plan(
-        &skyroute_core::rules::Rules::for_scenario(a.scenario()),
+        &skyroute_core::rules::Rules::for_scenario(a.scenario()).unwrap(),
         SearchOptions::default(),
     )
     .unwrap();

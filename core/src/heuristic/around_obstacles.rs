@@ -72,7 +72,7 @@ impl ReverseDistance {
 
     /// Starts the reverse search of a query: only the goal is known.
     pub fn reset(&mut self, rules: &Rules) {
-        let n = rules.grid.cell_count();
+        let n = rules.grid().cell_count();
         if self.stamp.len() < n {
             self.stamp = vec![0; n];
             self.cost = vec![0.0; n];
@@ -84,7 +84,7 @@ impl ReverseDistance {
             self.generation = 1;
         }
         self.open.clear();
-        let (c, r) = rules.grid.col_row(rules.start);
+        let (c, r) = rules.grid().col_row(rules.start);
         self.start = (c as f64, r as f64);
         self.expanded = 0;
         let goal = rules.goal as usize;
@@ -98,9 +98,9 @@ impl ReverseDistance {
     /// nmi, so that it is finite on grids of any cell size.
     #[inline]
     fn h(&self, rules: &Rules, cell: CellId) -> f64 {
-        let (c, r) = rules.grid.col_row(cell);
+        let (c, r) = rules.grid().col_row(cell);
         let (dx, dy) = (c as f64 - self.start.0, r as f64 - self.start.1);
-        (dx * dx + dy * dy).sqrt() * rules.grid.cell_nmi * MARGIN
+        (dx * dx + dy * dy).sqrt() * rules.grid().cell_nmi * MARGIN
     }
 
     /// The least cost from `cell` to the goal over the static obstacles
@@ -146,7 +146,7 @@ impl ReverseDistance {
         };
         self.stamp[to as usize] = open | 1;
         self.expanded += 1;
-        let grid = rules.grid;
+        let grid = rules.grid();
         let (c, r) = grid.col_row(to);
         let b = v2(
             (c as f64 + 0.5) * grid.cell_nmi,
@@ -158,11 +158,11 @@ impl ReverseDistance {
         };
         let to_cost = self.cost[to as usize];
         let obstacles = rules.static_obstacles();
-        let table = &*rules.table;
+        let table = rules.table();
         // Away from the edges every move into the cell is from inside.
         let k = table.reach;
         let interior = c >= k && r >= k && c + k < grid.cols && r + k < grid.rows;
-        for dir in 0..rules.moves.len() {
+        for dir in 0..rules.moves().len() {
             let step = table.step(dir);
             let from = if interior {
                 (to as isize - step.id_delta) as CellId
@@ -201,7 +201,7 @@ mod tests {
     /// Dijkstra over all cells (no H, no resuming): what the reverse search
     /// must give, whatever order the cells are asked for in.
     fn full_dijkstra(rules: &Rules) -> Vec<f64> {
-        let grid = rules.grid;
+        let grid = rules.grid();
         let mut cost = vec![f64::INFINITY; grid.cell_count()];
         let mut done = vec![false; grid.cell_count()];
         cost[rules.goal as usize] = 0.0;
@@ -213,8 +213,8 @@ mod tests {
             done[y] = true;
             let b = grid.centre(y as CellId);
             let (c, r) = grid.col_row(y as CellId);
-            for dir in 0..rules.moves.len() {
-                let s = rules.table.step(dir);
+            for dir in 0..rules.moves().len() {
+                let s = rules.table().step(dir);
                 let Some(x) = grid.checked_id(c as i64 - s.dx as i64, r as i64 - s.dy as i64)
                 else {
                     continue;
@@ -253,9 +253,9 @@ mod tests {
     fn the_lazy_reverse_search_gives_the_least_static_cost_in_any_order() {
         let mut reverse = ReverseDistance::new();
         for (i, s) in scenarios().iter().enumerate() {
-            let rules = Rules::for_scenario(s);
+            let rules = Rules::for_scenario(s).unwrap();
             let exact = full_dijkstra(&rules);
-            let n = rules.grid.cell_count() as CellId;
+            let n = rules.grid().cell_count() as CellId;
             // From the start outwards, and in a scattered order, in one
             // query each (the buffers are reused).
             for order in [
@@ -297,11 +297,11 @@ mod tests {
         let mut reverse = ReverseDistance::new();
         let mut checked = 0;
         for s in scenarios() {
-            let rules = Rules::for_scenario(&s);
+            let rules = Rules::for_scenario(&s).unwrap();
             assert!(rules.time.is_some(), "traffic and weather move");
             reverse.reset(&rules);
-            let d = rules.moves.len();
-            for x in 0..rules.grid.cell_count() as CellId {
+            let d = rules.moves().len();
+            for x in 0..rules.grid().cell_count() as CellId {
                 let hx = reverse.at(&rules, x);
                 for dir in 0..d {
                     let Some(y) = rules.target(x, dir) else {
@@ -314,7 +314,7 @@ mod tests {
                                 continue;
                             };
                             let masks = rules.static_obstacles().masks(x);
-                            let floor = rules.static_cost(masks, dir, rules.grid.centre(y));
+                            let floor = rules.static_cost(masks, dir, rules.grid().centre(y));
                             assert!(
                                 floor.is_some_and(|f| f <= m.cost),
                                 "{x} -> {y}: {floor:?} vs {m:?}"
@@ -331,11 +331,12 @@ mod tests {
 
     /// The reverse search's own H stays finite and ordered on grids of any
     /// cell size (it is worked out in cells): H is the least static cost
-    /// on a walled grid of cells of 1e-3 to 1e250 nmi.
+    /// on a walled grid of cells of 1e-3 to 1e3 nmi, the sizes a scenario
+    /// may have.
     #[test]
     fn h_is_exact_on_grids_of_any_cell_size() {
         let mut reverse = ReverseDistance::new();
-        for cell in [1e-3, 1.0, 1e160, 1e250] {
+        for cell in [1e-3, 1.0, 7.3, 1e3] {
             let text = format!(
                 "name = \"wall\"\n[grid]\ncols = 12\nrows = 9\ncell_nmi = {cell:e}\n\
                  [aircraft]\nstart = [{:e}, {:e}]\ngoal = [{:e}, {:e}]\nspeed_kt = 450.0\n\
@@ -348,10 +349,10 @@ mod tests {
                 4.5 * cell
             );
             let s = Scenario::from_toml("wall", &text).expect("valid");
-            let rules = Rules::for_scenario(&s);
+            let rules = Rules::for_scenario(&s).unwrap();
             let exact = full_dijkstra(&rules);
             reverse.reset(&rules);
-            for c in 0..rules.grid.cell_count() as CellId {
+            for c in 0..rules.grid().cell_count() as CellId {
                 let (h, want) = (reverse.at(&rules, c), exact[c as usize]);
                 assert!(
                     h <= want && h >= want * (1.0 - 1e-9) || h == want,
@@ -369,11 +370,11 @@ mod tests {
              cells = [[4, 4], [5, 4], [6, 4], [4, 5], [6, 5], [4, 6], [5, 6], [6, 6]]\n\n[[restricted]]",
         );
         let s = Scenario::from_toml("walled", &text).expect("valid");
-        let rules = Rules::for_scenario(&s);
+        let rules = Rules::for_scenario(&s).unwrap();
         let mut reverse = ReverseDistance::new();
         reverse.reset(&rules);
         assert_eq!(reverse.at(&rules, rules.goal), 0.0);
-        let inside = rules.grid.id(5, 5);
+        let inside = rules.grid().id(5, 5);
         assert!(reverse.at(&rules, inside).is_infinite());
         // Finding that out took the whole reachable area, once.
         let all = reverse.expanded();

@@ -29,12 +29,12 @@ impl GoalDistance {
     /// ([`crate::heuristic::around_obstacles`]; [`crate::search::Search::h`] gives the H a
     /// search uses).
     pub fn of(rules: &Rules) -> GoalDistance {
-        let (gc, gr) = rules.grid.col_row(rules.goal);
-        let t = &rules.table;
-        let octile = (rules.moves.neighborhood == Neighborhood::N8).then(|| t.octile_lengths());
+        let (gc, gr) = rules.grid().col_row(rules.goal);
+        let t = &rules.table();
+        let octile = (rules.moves().neighborhood == Neighborhood::N8).then(|| t.octile_lengths());
         GoalDistance {
             goal: (gc as i64, gr as i64),
-            cell_nmi: rules.grid.cell_nmi,
+            cell_nmi: rules.grid().cell_nmi,
             octile,
             octile_quanta: octile.map(|(s, d)| (t.quanta(s), t.quanta(d))),
             quantum_nmi: t.quantum_nmi(),
@@ -82,15 +82,18 @@ mod tests {
     #[test]
     fn the_octile_distance_is_the_exact_cost_of_a_free_path() {
         let mut rules = rules_on(512, 512, 1.0, Neighborhood::N8);
-        rules.goal = rules.grid.id(500, 3);
+        rules.goal = rules.grid().id(500, 3);
         let h = GoalDistance::of(&rules);
         let (straight, diagonal) = (
-            rules.table.step(2).length_nmi,
-            rules.table.step(1).length_nmi,
+            rules.table().step(2).length_nmi,
+            rules.table().step(1).length_nmi,
         );
-        assert_eq!((rules.moves.moves[2].dx, rules.moves.moves[2].dy), (1, 0));
-        assert_eq!(rules.moves.moves[1].dx.abs(), 1);
-        assert_eq!(rules.moves.moves[1].dy.abs(), 1);
+        assert_eq!(
+            (rules.moves().moves[2].dx, rules.moves().moves[2].dy),
+            (1, 0)
+        );
+        assert_eq!(rules.moves().moves[1].dx.abs(), 1);
+        assert_eq!(rules.moves().moves[1].dy.abs(), 1);
         for (c, r) in [(0i64, 511i64), (17, 400), (499, 3), (500, 3), (3, 3)] {
             let (dx, dy) = ((500 - c).abs(), (3 - r).abs());
             // Diagonal moves first, then straight ones, added one by one.
@@ -109,11 +112,11 @@ mod tests {
     fn h_in_quanta_is_exact_for_8_moves_and_consistent_for_all() {
         for n in [Neighborhood::N8, Neighborhood::N16, Neighborhood::N32] {
             let mut rules = rules_on(64, 48, 2.0, n);
-            rules.goal = rules.grid.id(41, 7);
+            rules.goal = rules.grid().id(41, 7);
             let h = GoalDistance::of(&rules);
-            let q = rules.table.quantum_nmi();
-            for cell in 0..rules.grid.cell_count() as CellId {
-                let (c, r) = rules.grid.col_row(cell);
+            let q = rules.table().quantum_nmi();
+            for cell in 0..rules.grid().cell_count() as CellId {
+                let (c, r) = rules.grid().col_row(cell);
                 let (c, r) = (c as i64, r as i64);
                 let hq = h.at_quanta(c, r);
                 if n == Neighborhood::N8 {
@@ -122,8 +125,8 @@ mod tests {
                     assert!(hq as f64 * q <= h.at(c, r), "({c}, {r}) {n:?}");
                 }
                 // Consistent: no move lowers G + H.
-                for d in 0..rules.moves.len() {
-                    let s = rules.table.step(d);
+                for d in 0..rules.moves().len() {
+                    let s = rules.table().step(d);
                     let (c2, r2) = (c + s.dx as i64, r + s.dy as i64);
                     if (0..64).contains(&c2) && (0..48).contains(&r2) {
                         assert!(

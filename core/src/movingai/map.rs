@@ -50,6 +50,14 @@ pub fn load_map_with_gates(path: &Path) -> Result<Scenario, Error> {
         let queries = load_scen(&scen)?;
         if let Some(q) = queries.iter().rev().find(|q| !q.expects_no_path()) {
             let g = s.grid;
+            let blocked = blocked_cells(&s);
+            q.check(&g, |x, y| blocked[cell_of(&g, x, y) as usize])
+                .map_err(|e| FormatError {
+                    file: scen.display().to_string(),
+                    line: q.line,
+                    field: Some(e.field.to_string()),
+                    message: e.message,
+                })?;
             s.aircraft.start = g.centre(cell_of(&g, q.start_x, q.start_y));
             s.aircraft.goal = g.centre(cell_of(&g, q.goal_x, q.goal_y));
             s.description = Some(format!(
@@ -61,6 +69,19 @@ pub fn load_map_with_gates(path: &Path) -> Result<Scenario, Error> {
         }
     }
     Ok(s)
+}
+
+/// Whether each cell (by id) is blocked, in a scenario read from a map.
+fn blocked_cells(s: &Scenario) -> Vec<bool> {
+    let mut blocked = vec![false; s.grid.cell_count()];
+    for a in &s.restricted {
+        if let Shape::Cells { cells, .. } = &a.shape {
+            for &[c, r] in cells {
+                blocked[s.grid.id(c, r) as usize] = true;
+            }
+        }
+    }
+    blocked
 }
 
 /// Reads the text of a `.map` file (`file` names it in errors, and names

@@ -25,10 +25,9 @@ mod scen;
 
 pub use map::{cell_of, is_passable, load_map, load_map_with_gates, parse_map, xy_of};
 pub use runner::{
-    QueryError, QueryResult, RunOptions, Runner, ScenRun, Summary, run_queries, run_scen,
-    within_tolerance,
+    QueryResult, RunOptions, Runner, ScenRun, Summary, run_queries, run_scen, within_tolerance,
 };
-pub use scen::{QUERY_FIELDS, Query, load_scen, map_path_for, parse_scen};
+pub use scen::{QUERY_FIELDS, Query, QueryError, load_scen, map_path_for, parse_scen};
 
 pub use crate::error::FormatError;
 

@@ -2,7 +2,8 @@
 //! compared with the optimal one.
 
 use super::{
-    ABS_TOLERANCE, FormatError, Query, REL_TOLERANCE, cell_of, load_map, load_scen, map_path_for,
+    ABS_TOLERANCE, FormatError, Query, QueryError, REL_TOLERANCE, cell_of, load_map, load_scen,
+    map_path_for,
 };
 use crate::error::Error;
 use crate::model::airspace::Grid;
@@ -56,17 +57,6 @@ impl QueryResult {
     }
 }
 
-/// A query that does not fit the map.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct QueryError {
-    /// One of [`QUERY_FIELDS`].
-    ///
-    /// [`QUERY_FIELDS`]: super::QUERY_FIELDS
-    pub field: &'static str,
-    /// What was expected, and what was found.
-    pub message: String,
-}
-
 /// Plans the queries of one map: the rules are built once, and one search
 /// is reused (its buffers kept) for every query.
 pub struct Runner {
@@ -82,14 +72,14 @@ impl Runner {
     ///
     /// [`parse_map`]: super::parse_map
     pub fn new(scenario: &Scenario, options: SearchOptions) -> Result<Runner, Error> {
-        let rules = Rules::for_scenario(scenario);
+        let rules = Rules::for_scenario(scenario)?;
         let search = Search::new(rules.clone(), options)?;
         Ok(Runner { rules, search })
     }
 
     /// The map's grid (1 nmi cells, row 0 the map's bottom line).
     pub fn grid(&self) -> &Grid {
-        &self.rules.grid
+        self.rules.grid()
     }
 
     /// When jump point search is used ([`JumpPoints::Auto`] by default,
@@ -108,7 +98,7 @@ impl Runner {
     pub fn is_blocked(&self, x: u32, y: u32) -> bool {
         self.rules
             .static_obstacles()
-            .is_restricted_cell(cell_of(&self.rules.grid, x, y))
+            .is_restricted_cell(cell_of(self.rules.grid(), x, y))
     }
 
     /// Plans one query.
@@ -116,35 +106,8 @@ impl Runner {
     /// Fails, naming the field, when the query's size is not the map's or
     /// its start or goal is outside the map or on a blocked cell.
     pub fn run(&mut self, q: &Query) -> Result<QueryResult, QueryError> {
-        let grid = self.rules.grid;
-        for (field, v, side, what) in [
-            ("width", q.width, grid.cols, "width"),
-            ("height", q.height, grid.rows, "height"),
-        ] {
-            if v != side {
-                return Err(QueryError {
-                    field,
-                    message: format!("expected the map's {what}, {side}, found {v}"),
-                });
-            }
-        }
-        for (field, x, y) in [
-            ("start_x", q.start_x, q.start_y),
-            ("goal_x", q.goal_x, q.goal_y),
-        ] {
-            if x >= grid.cols || y >= grid.rows {
-                return Err(QueryError {
-                    field,
-                    message: format!("expected a cell inside the map, found ({x}, {y})"),
-                });
-            }
-            if self.is_blocked(x, y) {
-                return Err(QueryError {
-                    field,
-                    message: format!("expected a free cell, found ({x}, {y}) blocked"),
-                });
-            }
-        }
+        let grid = *self.rules.grid();
+        q.check(&grid, |x, y| self.is_blocked(x, y))?;
         let start = cell_of(&grid, q.start_x, q.start_y);
         let goal = cell_of(&grid, q.goal_x, q.goal_y);
         let mut rules = self.rules.clone();

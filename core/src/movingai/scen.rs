@@ -2,6 +2,7 @@
 
 use super::{FormatError, err, lines, read_text};
 use crate::error::Error;
+use crate::model::airspace::Grid;
 use std::path::{Path, PathBuf};
 
 /// One query of a `.map.scen` file.
@@ -43,6 +44,62 @@ impl Query {
     pub fn expects_no_path(&self) -> bool {
         self.optimal == 0.0 && !self.same_cell()
     }
+
+    /// Checks that the query fits a map of `grid` whose blocked cells (in
+    /// Moving AI `(x, y)`, y down) `is_blocked` tells: its size is the
+    /// map's, and its start and goal are free cells inside the map.
+    /// Fails naming the field.
+    pub fn check(
+        &self,
+        grid: &Grid,
+        is_blocked: impl Fn(u32, u32) -> bool,
+    ) -> Result<(), QueryError> {
+        for (field, v, side, what) in [
+            ("width", self.width, grid.cols, "width"),
+            ("height", self.height, grid.rows, "height"),
+        ] {
+            if v != side {
+                return Err(QueryError {
+                    field,
+                    message: format!("expected the map's {what}, {side}, found {v}"),
+                });
+            }
+        }
+        for (fields, x, y) in [
+            (("start_x", "start_y"), self.start_x, self.start_y),
+            (("goal_x", "goal_y"), self.goal_x, self.goal_y),
+        ] {
+            let outside = |field, v, side| QueryError {
+                field,
+                message: format!(
+                    "expected a cell inside the map (0 to {}), found {v}",
+                    side - 1
+                ),
+            };
+            if x >= grid.cols {
+                return Err(outside(fields.0, x, grid.cols));
+            }
+            if y >= grid.rows {
+                return Err(outside(fields.1, y, grid.rows));
+            }
+            if is_blocked(x, y) {
+                return Err(QueryError {
+                    field: fields.0,
+                    message: format!("expected a free cell, found ({x}, {y}) blocked"),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A query that does not fit the map.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct QueryError {
+    /// One of [`QUERY_FIELDS`].
+    pub field: &'static str,
+    /// What was expected, and what was found.
+    pub message: String,
 }
 
 /// The names of the nine fields of a query line, in order.

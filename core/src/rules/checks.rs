@@ -41,7 +41,7 @@ impl Rules {
         to: CellId,
         t: f64,
     ) -> Result<MoveCost, Rule> {
-        let (a, b) = (self.grid.centre(cell), self.grid.centre(to));
+        let (a, b) = (self.grid().centre(cell), self.grid().centre(to));
         self.check_at(cell, a, incoming, dir, b, t)
     }
 
@@ -64,11 +64,11 @@ impl Rules {
         }
         // The arrival matters only where something moves.
         let tb = match self.time {
-            Some(_) => t + self.table.step(dir).length_nmi / self.speed_nmi_s(),
+            Some(_) => t + self.table().step(dir).length_nmi / self.speed_nmi_s(),
             None => t,
         };
         let leg = Leg {
-            masks: self.obstacles.masks(cell),
+            masks: self.static_obstacles().masks(cell),
             dir,
             a,
             t,
@@ -93,7 +93,7 @@ impl Rules {
     /// first test, the turn limit, after `incoming`: the search reads a
     /// move's Amax verdict from this mask.
     pub fn amax_mask(&self, incoming: Option<usize>) -> u32 {
-        (0..self.moves.len())
+        (0..self.moves().len())
             .filter(|&dir| self.turn_judged(incoming, dir) <= self.limits.amax_deg + LIMIT_EPS)
             .fold(0, |m, dir| m | 1 << dir)
     }
@@ -152,7 +152,7 @@ impl Rules {
         if StaticObstacles::blocked_by(masks, dir).is_some() {
             return None;
         }
-        let length_nmi = self.table.step(dir).length_nmi;
+        let length_nmi = self.table().step(dir).length_nmi;
         Some(self.static_move_cost(length_nmi, deviation_nmi))
     }
 
@@ -180,7 +180,7 @@ impl Rules {
         if let Some(rule) = StaticObstacles::blocked_by(masks, dir) {
             return Err(rule);
         }
-        let length_nmi = self.table.step(dir).length_nmi;
+        let length_nmi = self.table().step(dir).length_nmi;
         if self.time.is_some() {
             let (weather, traffic) = (&self.moving_weather, &self.traffic);
             match near {
@@ -202,7 +202,7 @@ impl Rules {
     /// Checks standing at the start at `t0`, for a route of no moves (start
     /// = goal): no traffic closer than the separation limit, no weather.
     pub fn check_start(&self) -> Result<(), Rule> {
-        let p = self.grid.centre(self.start);
+        let p = self.grid().centre(self.start);
         if self.moving_weather().any(|w| w.covers(p, self.t0)) {
             return Err(Rule::Weather);
         }
@@ -226,7 +226,7 @@ mod tests {
     fn no_state_beyond_dmax_is_reached() {
         let rules = crate::rules::case1();
         let dmax = rules.limits.dmax_nmi.expect("case 1 has a Dmax");
-        let beyond = (0..rules.grid.cell_count() as CellId).filter(|&c| rules.beyond_dmax(c));
+        let beyond = (0..rules.grid().cell_count() as CellId).filter(|&c| rules.beyond_dmax(c));
         assert!(beyond.clone().count() > 100);
         assert!(beyond.clone().all(|c| rules.deviation(c) > dmax));
         let mut search = Search::new(rules.clone(), SearchOptions::default()).unwrap();
@@ -237,6 +237,6 @@ mod tests {
         }
         let mut free = rules.clone();
         free.limits.dmax_nmi = None;
-        assert!((0..free.grid.cell_count() as CellId).all(|c| !free.beyond_dmax(c)));
+        assert!((0..free.grid().cell_count() as CellId).all(|c| !free.beyond_dmax(c)));
     }
 }

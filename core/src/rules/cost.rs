@@ -113,13 +113,13 @@ impl Rules {
         let mut t = Terms::default();
         let mut incoming = None;
         for w in cells.windows(2) {
-            let (ca, ra) = self.grid.col_row(w[0]);
-            let (cb, rb) = self.grid.col_row(w[1]);
+            let (ca, ra) = self.grid().col_row(w[0]);
+            let (cb, rb) = self.grid().col_row(w[1]);
             let dir = self
-                .moves
+                .moves()
                 .index_of(cb as i32 - ca as i32, rb as i32 - ra as i32)
                 .expect("consecutive route cells are one move apart");
-            let len = self.table.step(dir).length_nmi;
+            let len = self.table().step(dir).length_nmi;
             let turn = self.turn(incoming, dir);
             t.distance_nmi += len;
             t.turn_deg += turn;

@@ -23,6 +23,7 @@
 //! move ([`TimeSlots`], [`Nearby`]).
 
 mod checks;
+mod compiled;
 pub mod cost;
 mod jump_bits;
 mod move_table;
@@ -30,15 +31,19 @@ mod obstacles;
 mod time;
 
 pub use checks::Leg;
+pub use compiled::CompiledAirspace;
 pub use cost::{MoveCost, StateCost, Terms};
 pub use jump_bits::{JumpBits, OPEN_SHARE_TO_JUMP};
 pub use move_table::{G_BITS, MAX_MOVES, MoveStep, MoveTable};
 pub use obstacles::StaticObstacles;
 pub use time::{Nearby, TimeSlots};
 
+use crate::error::SetupError;
 use crate::model::airspace::{CellId, Grid, Traffic, TrafficBound, Weather, WeatherBound};
 use crate::model::geometry::{Vec2, angle_between_deg, heading_vec, point_segment_distance, v2};
-use crate::model::moves::{Moves, Neighborhood};
+use crate::model::moves::Moves;
+#[cfg(test)]
+use crate::model::moves::Neighborhood;
 use crate::scenario::{CostWeights, Limits, Scenario};
 use std::sync::Arc;
 
@@ -103,19 +108,13 @@ impl Rule {
     }
 }
 
-/// The rules and cost of one planning query.
+/// The rules and cost of one planning query: the query (gates, start time,
+/// limits, weights, what moves) laid on a compiled airspace it shares
+/// ([`CompiledAirspace`]).
 #[derive(Clone, Debug)]
 pub struct Rules {
-    /// The grid: cells `[col, row]`, row 0 southernmost, `CellId = row *
-    /// cols + col`.
-    pub grid: Grid,
-    /// The move directions of the scenario's neighbourhood, clockwise from
-    /// north: a direction `dir` is an index into `moves.moves`.
-    pub moves: Arc<Moves>,
-    /// The moves laid on `grid`: cell id steps, and lengths rounded up to a
-    /// multiple of the table's quantum.
-    pub table: Arc<MoveTable>,
-    obstacles: Arc<StaticObstacles>,
+    /// The grid, moves and static obstacles.
+    airspace: Arc<CompiledAirspace>,
     /// Weather that moves (static weather is compiled into the obstacles),
     /// with the bounds that cull its tests ([`Weather::may_touch`]).
     moving_weather: Arc<[(Weather, WeatherBound)]>,
@@ -146,99 +145,41 @@ pub struct Rules {
 }
 
 impl Rules {
-    /// The rules of a scenario, with the forecast known at t = 0.
-    pub fn for_scenario(s: &Scenario) -> Rules {
-        Rules::with_forecast(s, &s.weather, &s.traffic, s.search.neighborhood)
+    /// The rules of a scenario, with the forecast known at t = 0: its
+    /// airspace compiled, and the query laid on it ([`Rules::on`]).
+    pub fn for_scenario(s: &Scenario) -> Result<Rules, SetupError> {
+        Rules::on(Arc::new(CompiledAirspace::compile(s)?), s)
     }
 
-    /// The rules of a scenario with the given forecast and neighbourhood,
-    /// from the scenario's start gate at t = 0.
-    pub fn with_forecast(
-        s: &Scenario,
-        weather: &[Weather],
-        traffic: &[Traffic],
-        neighborhood: Neighborhood,
-    ) -> Rules {
-        let moves = Arc::new(Moves::new(neighborhood));
-        let obstacles = Arc::new(StaticObstacles::compile(
-            &s.grid,
-            &moves,
-            s.restricted.iter().map(|a| &a.shape),
-            weather.iter().filter(|w| !w.is_moving()),
-        ));
-        let table = Arc::new(MoveTable::new(&s.grid, &moves));
-        Rules::assemble(s, (moves, table, obstacles), weather, traffic)
-    }
-
-    /// [`Rules::for_scenario`] of `s`, given the rules `known` of the
-    /// scenario `known_s` (by [`Rules::for_scenario`]): where `s` has the
-    /// same grid, neighbourhood, static areas and static weather, it
-    /// shares their compiled moves and obstacles instead of compiling them
-    /// again. A hotkey that changes a limit replans so. The rules are the
-    /// same either way.
-    pub fn for_scenario_after(s: &Scenario, (known_s, known): (&Scenario, &Rules)) -> Rules {
-        fn statics(x: &Scenario) -> impl Iterator<Item = &Weather> {
-            x.weather.iter().filter(|w| !w.is_moving())
+    /// The rules of the query of scenario `s` (gates, limits, weights,
+    /// speed, time step, moving weather and traffic), from its start gate
+    /// at t = 0, on `airspace`, which must be the compiled airspace of `s`
+    /// ([`CompiledAirspace::fits`]). Fails, rather than panic later, when
+    /// it is not, or when a value the rules rely on is not what a validated
+    /// scenario has (a gate outside the grid, a speed that is not a
+    /// positive number, ...): a scenario changed in code after it was built
+    /// is checked here.
+    pub fn on(airspace: Arc<CompiledAirspace>, s: &Scenario) -> Result<Rules, SetupError> {
+        if !airspace.fits(s) {
+            return Err(SetupError::OtherAirspace);
         }
-        let same = s.grid == known_s.grid
-            && s.search.neighborhood == known_s.search.neighborhood
-            && known.moves.neighborhood == s.search.neighborhood
-            && known.grid == s.grid
-            && s.restricted == known_s.restricted
-            && statics(s).eq(statics(known_s));
-        if !same {
-            return Rules::for_scenario(s);
-        }
-        let compiled = (
-            known.moves.clone(),
-            known.table.clone(),
-            known.obstacles.clone(),
-        );
-        Rules::assemble(s, compiled, &s.weather, &s.traffic)
-    }
-
-    /// Whether [`Rules::static_cost`] is the same function under both
-    /// rules, between the same start and goal: all that H around the
-    /// static obstacles ([`crate::heuristic::around_obstacles`]) depends on. The compiled
-    /// moves, move table and obstacles must be shared (as
-    /// [`Rules::for_scenario_after`] shares them), not only equal.
-    pub fn same_static_costs(&self, other: &Rules) -> bool {
-        self.grid == other.grid
-            && Arc::ptr_eq(&self.moves, &other.moves)
-            && Arc::ptr_eq(&self.table, &other.table)
-            && Arc::ptr_eq(&self.obstacles, &other.obstacles)
-            && self.start == other.start
-            && self.goal == other.goal
-            && self.reference == other.reference
-            && self.limits.dmax_nmi == other.limits.dmax_nmi
-            && self.cost.deviation_weight == other.cost.deviation_weight
-    }
-
-    /// The rules of `s` with compiled moves, move table and obstacles.
-    fn assemble(
-        s: &Scenario,
-        (moves, table, obstacles): (Arc<Moves>, Arc<MoveTable>, Arc<StaticObstacles>),
-        weather: &[Weather],
-        traffic: &[Traffic],
-    ) -> Rules {
-        let grid = s.grid;
-        let moving_weather: Arc<[_]> = weather
+        s.check_query()?;
+        let grid = *airspace.grid();
+        let start = grid.cell_at(s.aircraft.start).expect("checked gate");
+        let goal = grid.cell_at(s.aircraft.goal).expect("checked gate");
+        let moving_weather: Arc<[_]> = s
+            .weather
             .iter()
             .filter(|w| w.is_moving())
             .map(|w| (w.clone(), w.bound()))
             .collect();
-        let traffic: Arc<[_]> = traffic.iter().map(|x| (x.clone(), x.bound())).collect();
-        let start = grid.cell_at(s.aircraft.start).expect("validated gate");
-        let goal = grid.cell_at(s.aircraft.goal).expect("validated gate");
+        let traffic: Arc<[_]> = s.traffic.iter().map(|x| (x.clone(), x.bound())).collect();
         let time = (!moving_weather.is_empty() || !traffic.is_empty()).then_some(TimeSlots {
             step_s: s.search.time_step_s,
             slots: s.search.time_slots,
         });
-        Rules {
-            grid,
-            table,
-            moves,
-            obstacles,
+        Ok(Rules {
+            airspace,
             moving_weather,
             traffic,
             limits: s.limits,
@@ -250,13 +191,53 @@ impl Rules {
             goal,
             reference: (grid.centre(start), grid.centre(goal)),
             time,
-        }
+        })
+    }
+
+    /// The compiled airspace the query is laid on.
+    pub fn airspace(&self) -> &Arc<CompiledAirspace> {
+        &self.airspace
+    }
+
+    /// The grid: cells `[col, row]`, row 0 southernmost, `CellId = row *
+    /// cols + col`.
+    #[inline]
+    pub fn grid(&self) -> &Grid {
+        self.airspace.grid()
+    }
+
+    /// The move directions of the scenario's neighbourhood, clockwise from
+    /// north: a direction `dir` is an index into `moves().moves`.
+    #[inline]
+    pub fn moves(&self) -> &Moves {
+        self.airspace.moves()
+    }
+
+    /// The moves laid on the grid: cell id steps, and lengths rounded up to
+    /// a multiple of the table's quantum.
+    #[inline]
+    pub fn table(&self) -> &MoveTable {
+        self.airspace.table()
+    }
+
+    /// Whether [`Rules::static_cost`] is the same function under both
+    /// rules, between the same start and goal: all that H around the
+    /// static obstacles ([`crate::heuristic::around_obstacles`]) depends
+    /// on: the same compiled airspace (by value), gates, reference route,
+    /// Dmax and deviation weight.
+    pub fn same_static_costs(&self, other: &Rules) -> bool {
+        self.airspace.same_as(&other.airspace)
+            && self.start == other.start
+            && self.goal == other.goal
+            && self.reference == other.reference
+            && self.limits.dmax_nmi == other.limits.dmax_nmi
+            && self.cost.deviation_weight == other.cost.deviation_weight
     }
 
     /// The static areas and static weather, compiled for this grid and
     /// neighbourhood.
     pub fn static_obstacles(&self) -> &StaticObstacles {
-        &self.obstacles
+        self.airspace.obstacles()
     }
 
     /// The weather that moves (static weather is compiled into
@@ -285,7 +266,7 @@ impl Rules {
     /// Distance of a cell centre from the reference route, nmi.
     #[inline]
     pub fn deviation(&self, cell: CellId) -> f64 {
-        point_segment_distance(self.grid.centre(cell), self.reference.0, self.reference.1)
+        point_segment_distance(self.grid().centre(cell), self.reference.0, self.reference.1)
     }
 
     /// Whether a move is judged by the static obstacles alone and costs
@@ -308,10 +289,10 @@ impl Rules {
     #[inline]
     pub fn turn(&self, incoming: Option<usize>, dir: usize) -> f64 {
         match incoming {
-            Some(a) => self.moves.turn(a, dir),
+            Some(a) => self.moves().turn(a, dir),
             None => match self.initial_heading_deg {
                 Some(h) => {
-                    let m = &self.moves.moves[dir];
+                    let m = &self.moves().moves[dir];
                     angle_between_deg(heading_vec(h), v2(m.dx as f64, m.dy as f64))
                 }
                 None => 0.0,
@@ -322,9 +303,9 @@ impl Rules {
     /// The cell one move `dir` from `cell`, if inside the grid.
     #[inline]
     pub fn target(&self, cell: CellId, dir: usize) -> Option<CellId> {
-        let (c, r) = self.grid.col_row(cell);
-        let m = &self.moves.moves[dir];
-        self.grid
+        let (c, r) = self.grid().col_row(cell);
+        let m = &self.moves().moves[dir];
+        self.grid()
             .checked_id(c as i64 + m.dx as i64, r as i64 + m.dy as i64)
     }
 }
@@ -333,6 +314,7 @@ impl Rules {
 #[cfg(test)]
 pub(crate) fn case1() -> Rules {
     Rules::for_scenario(&Scenario::from_toml("case1.toml", crate::scenario::CASE1_TOML).unwrap())
+        .unwrap()
 }
 
 /// Rules for case 1 with another grid and neighbourhood (for tests).
@@ -345,7 +327,7 @@ pub(crate) fn rules_on(cols: u32, rows: u32, cell_nmi: f64, n: Neighborhood) -> 
         cell_nmi,
     };
     s.search.neighborhood = n;
-    Rules::for_scenario(&s)
+    Rules::for_scenario(&s).unwrap()
 }
 
 #[cfg(test)]

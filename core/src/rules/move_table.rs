@@ -191,7 +191,7 @@ mod tests {
             (4096, 1.99, Neighborhood::N32),
         ] {
             let rules = rules_on(cols, cols, cell_nmi, n);
-            let t = &rules.table;
+            let t = &rules.table();
             let q = t.quantum_nmi;
             assert!(
                 q > 0.0 && q == 2f64.powi(q.log2() as i32),
@@ -199,7 +199,12 @@ mod tests {
             );
             // The bound on the sums a search forms is below 2^49 quanta,
             // and the quantum the least power of two that makes it so.
-            let longest = rules.moves.moves.iter().map(|m| m.len).fold(1.0, f64::max);
+            let longest = rules
+                .moves()
+                .moves
+                .iter()
+                .map(|m| m.len)
+                .fold(1.0, f64::max);
             let bound = (cols as f64 * cols as f64 + 2.0 * cols as f64) * longest * cell_nmi;
             assert!(bound < 2f64.powi(G_BITS as i32) * q && bound >= 2f64.powi(48) * q);
             let most = if cols == 4096 { -22 } else { -29 };
@@ -209,7 +214,7 @@ mod tests {
             );
             let lengths: Vec<f64> = (0..t.len).map(|d| t.step(d).length_nmi).collect();
             for (d, &len) in lengths.iter().enumerate() {
-                let exact = rules.moves.moves[d].len * cell_nmi;
+                let exact = rules.moves().moves[d].len * cell_nmi;
                 assert_eq!(
                     (len / q).fract(),
                     0.0,
@@ -231,27 +236,48 @@ mod tests {
         }
     }
 
+    /// Case 1 on a free grid of `side` x `side` cells of `cell_nmi`, from
+    /// the centre of cell (0, 0) to that of cell `(side - 1, side / 2)`.
+    fn free_grid(side: u32, cell_nmi: f64) -> Scenario {
+        let mut s = Scenario::from_toml("case1.toml", crate::scenario::CASE1_TOML).unwrap();
+        s.grid = Grid {
+            cols: side,
+            rows: side,
+            cell_nmi,
+        };
+        let centre = |c: u32, r: u32| {
+            crate::model::geometry::v2((c as f64 + 0.5) * cell_nmi, (r as f64 + 0.5) * cell_nmi)
+        };
+        s.aircraft.start = centre(0, 0);
+        s.aircraft.goal = centre(side - 1, side / 2);
+        (s.restricted, s.weather, s.traffic, s.updates) = Default::default();
+        s.limits.dmax_nmi = None;
+        s.aircraft.initial_heading_deg = None;
+        s
+    }
+
     #[test]
-    fn cells_too_large_or_too_small_for_a_quantum_plan_unrounded() {
-        for cell_nmi in [1e308, 1e-300] {
-            let mut s = Scenario::from_toml("case1.toml", crate::scenario::CASE1_TOML).unwrap();
-            s.grid = Grid {
-                cols: 2,
-                rows: 2,
-                cell_nmi,
-            };
-            s.aircraft.start = crate::model::geometry::v2(0.5 * cell_nmi, 0.5 * cell_nmi);
-            s.aircraft.goal = crate::model::geometry::v2(1.5 * cell_nmi, 1.5 * cell_nmi);
-            (s.restricted, s.weather, s.traffic, s.updates) = Default::default();
-            s.limits.dmax_nmi = None;
-            let rules = Rules::for_scenario(&s);
-            assert_eq!(rules.table.quantum_nmi(), 0.0, "{cell_nmi}");
-            assert_eq!(rules.table.length_nmi(1.0), cell_nmi);
+    fn grids_outside_the_bounds_of_a_scenario_are_refused_not_planned() {
+        // Cells of 1e155 nmi made costs overflow to a route "found" at an
+        // infinite cost; the rules refuse them, naming the field.
+        for cell_nmi in [1e308, 1e155, 1e-300, 0.0, f64::NAN] {
+            let s = free_grid(2, cell_nmi);
+            let e = Rules::for_scenario(&s).unwrap_err();
+            assert!(
+                e.to_string().starts_with("grid.cell_nmi: expected"),
+                "{cell_nmi}: {e}"
+            );
+        }
+        // The extremes a scenario may have plan with a quantum.
+        for cell_nmi in [crate::scenario::MIN_CELL_NMI, crate::scenario::MAX_CELL_NMI] {
+            let s = free_grid(21, cell_nmi);
+            let r = Rules::for_scenario(&s).unwrap();
+            assert!(r.table().quantum_nmi() > 0.0, "{cell_nmi}");
             let mut search =
-                crate::search::Search::new(rules.clone(), crate::search::SearchOptions::default())
+                crate::search::Search::new(r.clone(), crate::search::SearchOptions::default())
                     .unwrap();
             let route = search.run().expect("a route on a free grid");
-            assert_eq!(*route.cells.last().unwrap(), rules.goal);
+            assert_eq!(*route.cells.last().unwrap(), r.goal);
         }
     }
 }

@@ -48,7 +48,7 @@ impl Rules {
     /// The earliest any route could reach a cell: `t_lb` of [`TimeSlots`].
     #[inline]
     pub fn earliest_arrival(&self, cell: CellId) -> f64 {
-        self.earliest_arrival_from(self.grid.centre(self.start), self.grid.centre(cell))
+        self.earliest_arrival_from(self.grid().centre(self.start), self.grid().centre(cell))
     }
 
     /// [`Rules::earliest_arrival`] at the point `p`, for a caller that has
@@ -101,7 +101,7 @@ impl Rules {
         // Bounds of every move's length and arrival time as the moves'
         // own tests compute them (`|b - a|` from rounded centres, `t +
         // length / speed`): the culls grow with both.
-        let longest = self.table.longest_nmi();
+        let longest = self.table().longest_nmi();
         let len = longest * (1.0 + 1e-9) + 1e-9 * (a.amax() + longest);
         let tb = t + longest / self.speed_nmi_s();
         for (i, (w, bound)) in self.moving_weather.iter().enumerate() {
@@ -160,17 +160,17 @@ mod tests {
             let Some(s) = random_scenario(&spec) else {
                 continue;
             };
-            let mut rules = Rules::for_scenario(&s);
+            let mut rules = Rules::for_scenario(&s).unwrap();
             for sep in [1.0, 5.0, 12.0] {
                 rules.limits.separation_nmi = sep;
-                for cell in 0..rules.grid.cell_count() as CellId {
-                    for dir in 0..rules.moves.len() {
+                for cell in 0..rules.grid().cell_count() as CellId {
+                    for dir in 0..rules.moves().len() {
                         let Some(to) = rules.target(cell, dir) else {
                             continue;
                         };
-                        let (a, b) = (rules.grid.centre(cell), rules.grid.centre(to));
+                        let (a, b) = (rules.grid().centre(cell), rules.grid().centre(to));
                         for t in [0.0, 97.0, 233.5, 401.0] {
-                            let tb = t + rules.table.step(dir).length_nmi / rules.speed_nmi_s();
+                            let tb = t + rules.table().step(dir).length_nmi / rules.speed_nmi_s();
                             let leg = Leg {
                                 masks: rules.static_obstacles().masks(cell),
                                 dir,

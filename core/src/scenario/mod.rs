@@ -18,7 +18,7 @@ mod validate;
 pub use crate::error::LoadError;
 pub use builder::ScenarioBuilder;
 
-use crate::error::Error;
+use crate::error::{Error, SetupError};
 use crate::model::airspace::{Area, Grid, Traffic, Weather};
 use crate::model::geometry::{TOUCH_EPS, Vec2};
 use crate::model::moves::Neighborhood;
@@ -30,6 +30,23 @@ use std::path::Path;
 pub const MAX_GRID_SIDE: u32 = 4096;
 /// The most time slots a (cell, heading) may have.
 pub const MAX_TIME_SLOTS: u32 = 64;
+/// The smallest cell, nmi (about 1.9 m).
+pub const MIN_CELL_NMI: f64 = 1e-3;
+/// The largest cell, nmi.
+pub const MAX_CELL_NMI: f64 = 1e3;
+/// The widest area, nmi: the Earth's circumference.
+pub const MAX_EXTENT_NMI: f64 = 21_600.0;
+/// The fastest airplane, knots.
+pub const MAX_SPEED_KT: f64 = 2_000.0;
+/// The largest turn or deviation weight.
+pub const MAX_WEIGHT: f64 = 1e6;
+
+fn setup_error(inv: path::Invalid) -> SetupError {
+    SetupError::Invalid {
+        field: path::format_path(&inv.path),
+        message: inv.message,
+    }
+}
 
 /// The paper's case 1, embedded so that `skyroute` runs from any folder.
 pub const CASE1_TOML: &str = include_str!("../../../scenarios/case1.toml");
@@ -138,6 +155,31 @@ impl Scenario {
         self.restricted
             .iter()
             .find(|a| a.shape.point_distance(p) <= TOUCH_EPS)
+    }
+
+    /// Checks the values the rules rely on (gates inside the grid, the
+    /// speed, the heading, the limits, the weights and the time settings)
+    /// as a file's validation does, for a scenario changed in code since it
+    /// was built; [`crate::rules::Rules::on`] calls it.
+    pub(crate) fn check_query(&self) -> Result<(), SetupError> {
+        validate::query_values(
+            &path::At::default(),
+            &self.grid,
+            &self.aircraft,
+            &self.limits,
+            &self.cost,
+            &self.search,
+        )
+        .map_err(setup_error)
+    }
+
+    /// Checks every value as a file's validation does (the scenario written
+    /// as a file and read back), for a scenario changed in code since it
+    /// was built; [`crate::rules::CompiledAirspace::compile`] calls it.
+    pub(crate) fn check_all(&self) -> Result<(), SetupError> {
+        Scenario::from_file(FileScenario::from(self))
+            .map(|_| ())
+            .map_err(setup_error)
     }
 
     /// Default width of a time slot: the time to fly half a cell.

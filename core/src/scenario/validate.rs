@@ -6,7 +6,8 @@ use super::file::*;
 use super::map_layer::parse_map;
 use super::path::{At, Invalid};
 use super::{
-    Aircraft, CostWeights, Limits, MAX_GRID_SIDE, MAX_TIME_SLOTS, Scenario, SearchSettings, Update,
+    Aircraft, CostWeights, Limits, MAX_CELL_NMI, MAX_EXTENT_NMI, MAX_GRID_SIDE, MAX_SPEED_KT,
+    MAX_TIME_SLOTS, MAX_WEIGHT, MIN_CELL_NMI, Scenario, SearchSettings, Update,
 };
 use crate::model::airspace::{Area, AreaKind, Grid, Motion, Traffic, Weather};
 use crate::model::geometry::{Rect, Shape, Vec2, polygon_area, polygon_self_intersects, v2};
@@ -132,6 +133,114 @@ pub(super) fn shape(at: &At, s: ShapeIn<'_>, grid: &Grid) -> Result<Shape, Inval
 }
 
 /// Whether a shape has any point in the rectangle.
+/// A heading in `[0, 360)` degrees (`rem_euclid` alone may give 360 for
+/// a tiny negative heading).
+fn heading_in_circle(h: f64) -> f64 {
+    let h = h.rem_euclid(360.0);
+    if h >= 360.0 { 0.0 } else { h }
+}
+
+/// Checks a grid's values: sides of 1 to [`MAX_GRID_SIDE`] cells, cells of
+/// [`MIN_CELL_NMI`] to [`MAX_CELL_NMI`], an area at most
+/// [`MAX_EXTENT_NMI`] across. Shared by the file's validation and
+/// [`crate::rules::CompiledAirspace::compile`], for a grid set in code.
+pub(super) fn grid_values(root: &At, grid: &Grid) -> Result<(), Invalid> {
+    let g = root.key("grid");
+    for (k, v) in [("cols", grid.cols), ("rows", grid.rows)] {
+        if !(1..=MAX_GRID_SIDE).contains(&v) {
+            return g.key(k).err(format!(
+                "expected a whole number of cells from 1 to {MAX_GRID_SIDE}, found {v}"
+            ));
+        }
+    }
+    let cell = finite(&g.key("cell_nmi"), grid.cell_nmi)?;
+    if !(MIN_CELL_NMI..=MAX_CELL_NMI).contains(&cell) {
+        return g.key("cell_nmi").err(format!(
+            "expected a cell size from {MIN_CELL_NMI} to {MAX_CELL_NMI} nmi, found {cell}"
+        ));
+    }
+    let across = grid.cols.max(grid.rows) as f64 * cell;
+    if across > MAX_EXTENT_NMI {
+        return g.key("cell_nmi").err(format!(
+            "expected an area at most {MAX_EXTENT_NMI} nmi across (the Earth's circumference), \
+             found {} cells of {cell} nmi = {across} nmi",
+            grid.cols.max(grid.rows)
+        ));
+    }
+    Ok(())
+}
+
+/// Checks the values of a query that the rules rely on: gates inside the
+/// grid, a speed above 0 and at most [`MAX_SPEED_KT`], a finite initial
+/// heading, Amax from 0 to 180 degrees, Dmax and the separation at least
+/// 0, weights from 0 to [`MAX_WEIGHT`], a time step above 0 and 1 to
+/// [`MAX_TIME_SLOTS`] time slots. With these bounds every route cost is a
+/// finite number far from overflow, and the rounding of a turn or a
+/// deviation costs well under 1e-6. Shared by the file's validation and
+/// [`crate::rules::Rules::on`], for a scenario changed in code.
+pub(super) fn query_values(
+    root: &At,
+    grid: &Grid,
+    aircraft: &Aircraft,
+    limits: &Limits,
+    cost: &CostWeights,
+    search: &SearchSettings,
+) -> Result<(), Invalid> {
+    let a = root.key("aircraft");
+    for (k, p) in [("start", aircraft.start), ("goal", aircraft.goal)] {
+        finite(&a.key(k).index(0), p.x)?;
+        finite(&a.key(k).index(1), p.y)?;
+        if grid.cell_at(p).is_none() {
+            let b = grid.bounds();
+            return a.key(k).err(format!(
+                "expected a gate inside the area [0, {}] x [0, {}] nmi, found [{}, {}]",
+                b.max.x, b.max.y, p.x, p.y
+            ));
+        }
+    }
+    let speed = positive(&a.key("speed_kt"), aircraft.speed_kt)?;
+    if speed > MAX_SPEED_KT {
+        return a.key("speed_kt").err(format!(
+            "expected a speed above 0 and at most {MAX_SPEED_KT} kt, found {speed}"
+        ));
+    }
+    if let Some(h) = aircraft.initial_heading_deg {
+        finite(&a.key("initial_heading_deg"), h)?;
+    }
+    let l = root.key("limits");
+    let amax_deg = finite(&l.key("amax_deg"), limits.amax_deg)?;
+    if !(0.0..=180.0).contains(&amax_deg) {
+        return l.key("amax_deg").err(format!(
+            "expected a turn limit from 0 to 180 degrees, found {amax_deg}"
+        ));
+    }
+    if let Some(d) = limits.dmax_nmi {
+        non_negative(&l.key("dmax_nmi"), d)?;
+    }
+    non_negative(&l.key("separation_nmi"), limits.separation_nmi)?;
+    let c = root.key("cost");
+    for (k, w) in [
+        ("turn_weight", cost.turn_weight),
+        ("deviation_weight", cost.deviation_weight),
+    ] {
+        non_negative(&c.key(k), w)?;
+        if w > MAX_WEIGHT {
+            return c.key(k).err(format!(
+                "expected a weight from 0 to {MAX_WEIGHT:e}, found {w:e}"
+            ));
+        }
+    }
+    let s = root.key("search");
+    positive(&s.key("time_step_s"), search.time_step_s)?;
+    if !(1..=MAX_TIME_SLOTS).contains(&search.time_slots) {
+        return s.key("time_slots").err(format!(
+            "expected from 1 to {MAX_TIME_SLOTS} time slots, found {}",
+            search.time_slots
+        ));
+    }
+    Ok(())
+}
+
 pub(super) fn shape_meets_rect(s: &Shape, r: &Rect) -> bool {
     if !s.bbox().intersects(r) {
         return false;
@@ -252,23 +361,16 @@ impl Scenario {
     pub(super) fn from_file(f: FileScenario) -> Result<Scenario, Invalid> {
         let root = At::default();
         // Grid.
-        let g = root.key("grid");
-        for (k, v) in [("cols", f.grid.cols), ("rows", f.grid.rows)] {
-            if !(1..=MAX_GRID_SIDE).contains(&v) {
-                return g.key(k).err(format!(
-                    "expected a whole number of cells from 1 to {MAX_GRID_SIDE}, found {v}"
-                ));
-            }
-        }
         let grid = Grid {
             cols: f.grid.cols,
             rows: f.grid.rows,
-            cell_nmi: positive(&g.key("cell_nmi"), f.grid.cell_nmi)?,
+            cell_nmi: f.grid.cell_nmi,
         };
+        grid_values(&root, &grid)?;
         let mut restricted = Vec::new();
         let mut weather_list = Vec::new();
         if let Some(map) = &f.grid.map {
-            let [hash, tilde] = parse_map(&g.key("map"), map, &grid)?;
+            let [hash, tilde] = parse_map(&root.key("grid").key("map"), map, &grid)?;
             if !hash.is_empty() {
                 restricted.push(Area {
                     name: "map".into(),
@@ -292,54 +394,39 @@ impl Scenario {
                 });
             }
         }
-        // Aircraft.
+        // Aircraft, limits, cost, search.
         let a = root.key("aircraft");
-        let start = point(&a.key("start"), f.aircraft.start)?;
-        let goal = point(&a.key("goal"), f.aircraft.goal)?;
-        for (k, p) in [("start", start), ("goal", goal)] {
-            if grid.cell_at(p).is_none() {
-                let b = grid.bounds();
-                return a.key(k).err(format!(
-                    "expected a gate inside the area [0, {}] x [0, {}] nmi, found [{}, {}]",
-                    b.max.x, b.max.y, p.x, p.y
-                ));
-            }
-        }
-        let speed_kt = positive(&a.key("speed_kt"), f.aircraft.speed_kt)?;
-        let initial_heading_deg = match f.aircraft.initial_heading_deg {
-            Some(h) => Some(finite(&a.key("initial_heading_deg"), h)?.rem_euclid(360.0)),
-            None => None,
+        let aircraft = Aircraft {
+            start: point(&a.key("start"), f.aircraft.start)?,
+            goal: point(&a.key("goal"), f.aircraft.goal)?,
+            speed_kt: f.aircraft.speed_kt,
+            initial_heading_deg: f.aircraft.initial_heading_deg,
         };
-        // Limits, cost, search.
-        let l = root.key("limits");
-        let amax_deg = finite(&l.key("amax_deg"), f.limits.amax_deg)?;
-        if !(0.0..=180.0).contains(&amax_deg) {
-            return l.key("amax_deg").err(format!(
-                "expected a turn limit from 0 to 180 degrees, found {amax_deg}"
-            ));
-        }
-        let dmax_nmi = match f.limits.dmax_nmi {
-            Some(d) => Some(non_negative(&l.key("dmax_nmi"), d)?),
-            None => None,
+        let (start, goal) = (aircraft.start, aircraft.goal);
+        let limits = Limits {
+            amax_deg: f.limits.amax_deg,
+            dmax_nmi: f.limits.dmax_nmi,
+            separation_nmi: f.limits.separation_nmi,
         };
-        let separation_nmi = non_negative(&l.key("separation_nmi"), f.limits.separation_nmi)?;
-        let c = root.key("cost");
         let cost = CostWeights {
-            turn_weight: non_negative(&c.key("turn_weight"), f.cost.turn_weight)?,
-            deviation_weight: non_negative(&c.key("deviation_weight"), f.cost.deviation_weight)?,
+            turn_weight: f.cost.turn_weight,
+            deviation_weight: f.cost.deviation_weight,
         };
         let s = root.key("search");
         let neighborhood = Neighborhood::try_from(f.search.neighborhood)
             .or_else(|e| s.key("neighborhood").err(e))?;
-        let time_step_s = match f.search.time_step_s {
-            Some(t) => positive(&s.key("time_step_s"), t)?,
-            None => Scenario::default_time_step_s(grid.cell_nmi, speed_kt),
+        let given_step = f.search.time_step_s;
+        let search = SearchSettings {
+            neighborhood,
+            time_step_s: given_step.unwrap_or(1.0),
+            time_slots: f.search.time_slots,
         };
-        if !(1..=MAX_TIME_SLOTS).contains(&f.search.time_slots) {
-            return s.key("time_slots").err(format!(
-                "expected from 1 to {MAX_TIME_SLOTS} time slots, found {}",
-                f.search.time_slots
-            ));
+        query_values(&root, &grid, &aircraft, &limits, &cost, &search)?;
+        let mut aircraft = aircraft;
+        aircraft.initial_heading_deg = aircraft.initial_heading_deg.map(heading_in_circle);
+        let mut search = search;
+        if given_step.is_none() {
+            search.time_step_s = Scenario::default_time_step_s(grid.cell_nmi, aircraft.speed_kt);
         }
         // Obstacles.
         let area_bounds = grid.bounds();
@@ -407,23 +494,10 @@ impl Scenario {
             name: f.name,
             description: f.description,
             grid,
-            aircraft: Aircraft {
-                start,
-                goal,
-                speed_kt,
-                initial_heading_deg,
-            },
-            limits: Limits {
-                amax_deg,
-                dmax_nmi,
-                separation_nmi,
-            },
+            aircraft,
+            limits,
             cost,
-            search: SearchSettings {
-                neighborhood,
-                time_step_s,
-                time_slots: f.search.time_slots,
-            },
+            search,
             restricted,
             weather: weather_list,
             traffic: traffic_list,
@@ -431,6 +505,7 @@ impl Scenario {
         };
         // Gates in obstacles: the route starts and ends at the gates' cell
         // centres, so those are what must be clear.
+        let a = root.key("aircraft");
         for (k, p) in [("start", start), ("goal", goal)] {
             let centre = grid.centre(grid.cell_at(p).expect("checked above"));
             if let Some(area) = scenario.area_at(centre) {

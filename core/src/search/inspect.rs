@@ -47,7 +47,7 @@ impl Search {
     /// ([`crate::heuristic::around_obstacles`]), known once the search has reached the cell
     /// (`None` before; infinite where no way leads to the goal).
     pub fn h(&self, cell: CellId) -> Option<f64> {
-        let (c, r) = self.rules.grid.col_row(cell);
+        let (c, r) = self.rules.grid().col_row(cell);
         self.labels.known_h(&self.rules, (c as i64, r as i64))
     }
 
@@ -100,14 +100,14 @@ impl Search {
         }
         match self.labels.cells[state as usize] & CellRec::FROM {
             CellRec::FROM_START => START,
-            d => (state as isize - self.rules.table.step(d as usize - 1).id_delta) as StateId,
+            d => (state as isize - self.rules.table().step(d as usize - 1).id_delta) as StateId,
         }
     }
 
     /// Every state reached in this query, with its cost and whether it was
     /// expanded (a scan of the whole array: for display, not for speed).
     pub fn reached(&self) -> impl Iterator<Item = (StateId, f64, bool)> + '_ {
-        let states = self.rules.grid.cell_count() * self.headings * self.slots;
+        let states = self.rules.grid().cell_count() * self.headings * self.slots;
         (0..states as StateId).filter_map(|s| self.label(s).map(|(g, closed)| (s, g, closed)))
     }
 
@@ -191,7 +191,7 @@ mod tests {
         let (mut reached, mut cells) = (0, 0);
         // The start state is not in the state array (`reached`): its cell
         // is checked below.
-        for cell in (0..rules.grid.cell_count() as CellId).filter(|&c| c != rules.start) {
+        for cell in (0..rules.grid().cell_count() as CellId).filter(|&c| c != rules.start) {
             let cheapest = search
                 .reached()
                 .filter(|&(s, _, _)| search.decode(s).0 == cell)

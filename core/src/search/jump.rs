@@ -171,7 +171,7 @@ impl Search {
             jump_dirs,
             ..
         } = self;
-        let grid = rules.grid;
+        let grid = rules.grid();
         let from = (state != START).then(|| {
             let p = labels.recs[state as usize].parent;
             let pc = if p == START { rules.start } else { p };
@@ -180,12 +180,12 @@ impl Search {
         });
         let (gc, gr) = grid.col_row(rules.goal);
         let jg = crate::search::jump::JumpGrid {
-            grid,
+            grid: *grid,
             bits: rules.static_obstacles().jump_bits(),
             goal: (gc as i64, gr as i64),
         };
         jg.directions(c, r, from, jump_dirs);
-        let (straight, diagonal) = rules.table.octile_lengths();
+        let (straight, diagonal) = rules.table().octile_lengths();
         for &(dx, dy) in jump_dirs.iter() {
             let Some((jx, jy)) = jg.jump(c, r, dx, dy) else {
                 continue;
@@ -294,7 +294,7 @@ mod tests {
                 Err(e) => panic!("{e}"),
             };
             grids += 1;
-            let rules = crate::rules::Rules::for_scenario(&s);
+            let rules = crate::rules::Rules::for_scenario(&s).unwrap();
             let bits = JumpBits::new(&s.grid, |c| rules.static_obstacles().is_blocked_cell(c));
             // The free and the open cells, cell by cell.
             let (mut free, mut open) = (0, 0);

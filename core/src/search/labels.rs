@@ -93,7 +93,7 @@ impl Labels {
         match self.to_goal {
             None => 0.0,
             Some(_) if self.around => {
-                let cell = rules.grid.id(at.0 as u32, at.1 as u32);
+                let cell = rules.grid().id(at.0 as u32, at.1 as u32);
                 self.reverse.at(rules, cell)
             }
             Some(d) => d.at(at.0, at.1),
@@ -106,7 +106,7 @@ impl Labels {
         match self.to_goal {
             None => Some(0.0),
             Some(_) if self.around => {
-                let cell = rules.grid.id(at.0 as u32, at.1 as u32);
+                let cell = rules.grid().id(at.0 as u32, at.1 as u32);
                 self.reverse.known(cell)
             }
             Some(d) => Some(d.at(at.0, at.1)),
@@ -131,7 +131,7 @@ impl Labels {
         last.state = state;
         last.cell = cell;
         last.cost_so_far = g;
-        let (c, r) = rules.grid.col_row(cell);
+        let (c, r) = rules.grid().col_row(cell);
         last.h = self.h(rules, (c as i64, r as i64));
         last.t = t;
         last.successors.clear();

@@ -429,7 +429,7 @@ impl Search {
     pub fn can_jump(&self) -> bool {
         let r = &self.rules;
         self.plain
-            && r.moves.neighborhood == crate::model::moves::Neighborhood::N8
+            && r.moves().neighborhood == crate::model::moves::Neighborhood::N8
             && r.static_obstacles().cells_only()
     }
 }

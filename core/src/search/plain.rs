@@ -50,12 +50,12 @@ pub(super) struct PlainGrid<'a> {
 impl PlainGrid<'_> {
     pub(super) fn of(rules: &Rules, col_row: ColRow) -> PlainGrid<'_> {
         PlainGrid {
-            table: &rules.table,
+            table: rules.table(),
             obstacles: rules.static_obstacles(),
             col_row,
-            cols: rules.grid.cols,
-            rows: rules.grid.rows,
-            eight: rules.moves.len() == 8,
+            cols: rules.grid().cols,
+            rows: rules.grid().rows,
+            eight: rules.moves().len() == 8,
         }
     }
 
@@ -344,7 +344,7 @@ mod tests {
             wall.join(", ")
         );
         let s = crate::scenario::Scenario::from_toml("walled", &text).unwrap();
-        let mut rules = Rules::for_scenario(&s);
+        let mut rules = Rules::for_scenario(&s).unwrap();
         rules.start = s.grid.id(start.0, start.1);
         rules.goal = s.grid.id(goal.0, goal.1);
         rules.reference = (s.grid.centre(rules.start), s.grid.centre(rules.goal));
@@ -414,7 +414,7 @@ mod tests {
             cells.join(", ")
         );
         let s = crate::scenario::Scenario::from_toml("scattered", &text).unwrap();
-        Rules::for_scenario(&s)
+        Rules::for_scenario(&s).unwrap()
     }
 
     #[test]

@@ -41,7 +41,7 @@ impl Route {
             .zip(&self.times)
             .map(|(&cell, &t_s)| Waypoint {
                 cell,
-                position: rules.grid.centre(cell),
+                position: rules.grid().centre(cell),
                 t_s,
             })
     }
@@ -68,7 +68,7 @@ impl Search {
         let mut cells: Vec<CellId> = ids.iter().map(|&s| self.decode(s).0).collect();
         if self.jumping {
             // Fill in the straight runs between jump points.
-            let g = self.rules.grid;
+            let g = self.rules.grid();
             let run = |w: &[CellId]| {
                 let ((c0, r0), (c1, r1)) = (g.col_row(w[0]), g.col_row(w[1]));
                 (
@@ -101,7 +101,7 @@ impl Search {
             let mut out = Vec::with_capacity(cells.len());
             out.push(t);
             for w in cells.windows(2) {
-                t += (self.rules.grid.centre(w[1]) - self.rules.grid.centre(w[0])).norm() / v;
+                t += (self.rules.grid().centre(w[1]) - self.rules.grid().centre(w[0])).norm() / v;
                 out.push(t);
             }
             out
@@ -128,7 +128,7 @@ mod tests {
         assert_eq!(route.waypoints(&rules).len(), route.cells.len());
         for (i, w) in w.iter().enumerate() {
             assert_eq!(w.cell, route.cells[i]);
-            assert_eq!(w.position, rules.grid.centre(w.cell));
+            assert_eq!(w.position, rules.grid().centre(w.cell));
             assert_eq!(w.t_s, route.times[i]);
         }
         assert_eq!((w[0].cell, w[0].t_s), (rules.start, rules.t0));

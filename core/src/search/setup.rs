@@ -38,7 +38,7 @@ impl Search {
             last: Expansion::default(),
             record: true,
             plain: false,
-            col_row: ColRow::new(rules.grid.cols),
+            col_row: ColRow::new(rules.grid().cols),
             jumping: false,
             jump_dirs: Vec::with_capacity(8),
             near: Nearby::default(),
@@ -52,12 +52,12 @@ impl Search {
     /// why it cannot be searched; [`Search::reset`] checks this first.
     pub fn states_needed(rules: &Rules) -> Result<(usize, usize, usize), Error> {
         let headings = if rules.heading_matters() {
-            rules.moves.len()
+            rules.moves().len()
         } else {
             1
         };
         let slots = rules.time.map_or(1, |t| t.slots as usize);
-        let states = rules.grid.cell_count() * headings * slots;
+        let states = rules.grid().cell_count() * headings * slots;
         if states > MAX_STATES {
             return Err(SetupError::TooManyStates {
                 states,
@@ -95,7 +95,7 @@ impl Search {
         self.labels.heap.clear();
         self.labels.dial.clear();
         self.amax.clear();
-        let d = self.rules.moves.len();
+        let d = self.rules.moves().len();
         self.amax
             .extend((0..=d).map(|h| self.rules.amax_mask((h < d).then_some(h))));
         self.turns.clear();
@@ -108,10 +108,10 @@ impl Search {
         self.near.reserve(&self.rules);
         let speed = self.rules.speed_nmi_s();
         for (dir, leg) in self.leg_s.iter_mut().enumerate().take(d) {
-            *leg = self.rules.table.step(dir).length_nmi / speed;
+            *leg = self.rules.table().step(dir).length_nmi / speed;
         }
         // Plain rules keep neither headings nor time slots.
-        self.plain = self.rules.is_plain() && self.rules.table.quantum_nmi() > 0.0;
+        self.plain = self.rules.is_plain() && self.rules.table().quantum_nmi() > 0.0;
         debug_assert!(!self.plain || (headings == 1 && slots == 1));
         if self.plain {
             let l = &mut self.labels;
@@ -124,15 +124,15 @@ impl Search {
                 l.cells.fill(0);
                 l.cell_generation = 1 << CellRec::GENERATION_SHIFT;
             }
-            l.quantum = self.rules.table.quantum_nmi();
+            l.quantum = self.rules.table().quantum_nmi();
             // F rises by at most twice the longest move over the least F
             // taken out (H is consistent; and a quantum or two of its
             // rounding): buckets of a 32nd of the shortest move or finer.
-            let quanta = (0..d).map(|i| self.rules.table.step(i).quanta);
+            let quanta = (0..d).map(|i| self.rules.table().step(i).quanta);
             let (least, most) = quanta.fold((u64::MAX, 0), |(a, b), q| (a.min(q), b.max(q)));
             l.dial.set_span(2 * most + 4, least / 32);
         }
-        self.col_row = ColRow::new(self.rules.grid.cols);
+        self.col_row = ColRow::new(self.rules.grid().cols);
         let heuristic = self.options.heuristic;
         self.labels.to_goal =
             (heuristic != Heuristic::Dijkstra).then(|| GoalDistance::of(&self.rules));

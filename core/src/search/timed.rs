@@ -48,13 +48,13 @@ impl Search {
         let masks = rules.static_obstacles().masks(cell);
         let timed = rules.time;
         // For the time slot (see `Rules::earliest_arrival`).
-        let start_centre = rules.grid.centre(rules.start);
+        let start_centre = rules.grid().centre(rules.start);
         let inv_step = timed.map_or(0.0, |ts| 1.0 / ts.step_s);
         let last_slot = timed.map_or(0.0, |ts| (ts.slots - 1) as f64);
-        let table = &*rules.table;
-        let cell_nmi = rules.grid.cell_nmi;
+        let table = rules.table();
+        let cell_nmi = rules.grid().cell_nmi;
         let a = v2((c as f64 + 0.5) * cell_nmi, (r as f64 + 0.5) * cell_nmi);
-        let inside = table.inside_mask(c, r, rules.grid.cols, rules.grid.rows);
+        let inside = table.inside_mask(c, r, rules.grid().cols, rules.grid().rows);
         rules.nearby(a, t, near);
         labels.stats.rejected[Rule::Amax as usize] += ones(inside & !within_amax);
         // Moves beyond Amax are only visited to record them.

@@ -1,6 +1,7 @@
 //! Test support: the tier the tests run in ([`full_tier`],
 //! [`proptest_config`], [`big_map_every`]; see `main.rs`) and where the
-//! vendored data is ([`movingai_data`]); for the property tests, an
+//! vendored data is ([`movingai_data`]); a fresh folder for a test
+//! ([`TempDir`]); for the property tests, an
 //! independent rule checker ([`checker`]), brute-force reference searches
 //! built on it ([`brute`]), and random scenario generators ([`scengen`]).
 //!
@@ -50,4 +51,35 @@ pub fn big_map_every() -> usize {
 /// (see its README).
 pub fn movingai_data() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/movingai"))
+}
+
+/// A fresh, empty folder for one test, under Cargo's temporary folder for
+/// tests; removed when dropped.
+pub struct TempDir(PathBuf);
+
+impl TempDir {
+    /// A folder named after the test (`tag`), the process and a counter.
+    pub fn new(tag: &str) -> TempDir {
+        use std::sync::atomic::{AtomicU32, Ordering};
+        static N: AtomicU32 = AtomicU32::new(0);
+        let p = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!(
+            "{tag}-{}-{}",
+            std::process::id(),
+            N.fetch_add(1, Ordering::Relaxed)
+        ));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).expect("a temporary folder");
+        TempDir(p)
+    }
+
+    /// The folder.
+    pub fn path(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }
