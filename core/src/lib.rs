@@ -79,6 +79,7 @@ pub mod plan;
 mod queue;
 pub mod random;
 mod read;
+pub mod relax;
 pub mod rules;
 pub mod scenario;
 pub mod search;
@@ -89,10 +90,9 @@ pub use load::open;
 pub use model::airspace::{Area, AreaKind, CellId, Grid, Motion, Traffic, Weather};
 pub use model::geometry::{Shape, Vec2, v2};
 pub use model::moves::Neighborhood;
-pub use plan::{
-    FoundRoute, NoRoute, Plan, PlanOutcome, Relaxations, Separation, plan, plan_with, relaxations,
-};
+pub use plan::{FoundRoute, NoRoute, Plan, PlanOutcome, Separation, plan, plan_with};
 pub use random::{RandomSpec, random_scenario};
+pub use relax::{RelaxOptions, Relaxable, Relaxations, relaxations};
 pub use rules::{CompiledAirspace, Rule, Rules, Terms};
 pub use scenario::{
     Aircraft, CASE1_TOML, CostWeights, Limits, Scenario, ScenarioBuilder, SearchSettings, Update,

@@ -1,9 +1,8 @@
 //! One-shot planning (the stepper run to the end), the figures of a route,
-//! and, when there is no route, why: the moves each rule rejected and the
-//! smallest relaxation of each limit alone that gives a route.
+//! and, when there is no route, why: the moves each rule rejected (the
+//! changes that would give a route are [`crate::relax`]).
 
 use crate::error::Error;
-use crate::model::airspace::CellId;
 use crate::rules::{Rule, Rules, Terms};
 use crate::search::{Route, Search, SearchOptions, Stats};
 use std::time::{Duration, Instant};
@@ -57,8 +56,8 @@ pub struct FoundRoute {
 }
 
 /// Why there is no route: the rules that rejected moves, with how many,
-/// most first (the smallest relaxation of each limit that would give a
-/// route is [`relaxations`], a search of its own).
+/// most first (the smallest change that would give a route is
+/// [`crate::relax::relaxations`], a search of its own).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct NoRoute {
     /// The rules that rejected moves and how many, most first.
@@ -177,107 +176,6 @@ pub fn min_separation(rules: &Rules, route: &Route) -> Option<Separation> {
         }
     }
     best
-}
-
-/// The smallest change of each limit alone that gives a route.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Relaxations {
-    /// The least Amax, degrees, with which a route exists (if any does).
-    /// Only angles above the current Amax are tried.
-    pub amax_deg: Option<f64>,
-    /// The least Dmax with which a route exists: `Some(None)` when only
-    /// removing the limit gives one, `None` when not even that does.
-    /// `None` too when the rules have no Dmax.
-    pub dmax_nmi: Option<Option<f64>>,
-    /// The greatest separation limit, nmi, with which a route exists
-    /// (found by bisection to 0.01 nmi).
-    /// Rounded down to 0.01 nmi; `None` when there is no route even at 0,
-    /// or no traffic or separation limit to relax.
-    pub separation_nmi: Option<f64>,
-}
-
-/// Finds, by replanning, the smallest relaxation of Amax, of Dmax and of
-/// the separation limit (each alone) that makes a route exist.
-///
-/// Each limit only ever removes routes, so a looser limit has at least the
-/// routes of a tighter one; where time is kept in the states this holds for
-/// routes, not exactly for the search's state space, so the values are the
-/// smallest found by the search over the candidates.
-pub fn relaxations(rules: &Rules, options: SearchOptions) -> Result<Relaxations, Error> {
-    let mut search = Search::new(rules.clone(), options)?;
-    let mut feasible = |r: Rules| -> Result<bool, Error> {
-        search.reset(r)?;
-        Ok(search.run().is_some())
-    };
-    let mut out = Relaxations::default();
-
-    // Amax: the set of allowed routes changes only at the turn angles that
-    // moves can make (and, for the first move, the initial heading's).
-    let mut candidates = rules.moves().distinct_turns();
-    if rules.initial_heading_deg.is_some() {
-        candidates.extend((0..rules.moves().len()).map(|d| rules.turn(None, d)));
-    }
-    candidates.retain(|&a| a > rules.limits.amax_deg);
-    candidates.sort_by(f64::total_cmp);
-    candidates.dedup();
-    for a in candidates {
-        let mut r = rules.clone();
-        r.limits.amax_deg = a.min(180.0);
-        if feasible(r)? {
-            out.amax_deg = Some(a.min(180.0));
-            break;
-        }
-    }
-
-    // Dmax: only the deviations of cells matter.
-    if let Some(dmax) = rules.limits.dmax_nmi {
-        let mut r = rules.clone();
-        r.limits.dmax_nmi = None;
-        if feasible(r)? {
-            let mut devs: Vec<f64> = (0..rules.grid().cell_count() as CellId)
-                .map(|c| rules.deviation(c))
-                .filter(|&d| d > dmax)
-                .collect();
-            devs.sort_by(f64::total_cmp);
-            devs.dedup();
-            // Bisection for the first feasible candidate; "no limit" is
-            // feasible, so if no candidate is, the answer is `Some(None)`.
-            let (mut lo, mut hi) = (0usize, devs.len());
-            while lo < hi {
-                let mid = (lo + hi) / 2;
-                let mut r = rules.clone();
-                r.limits.dmax_nmi = Some(devs[mid]);
-                if feasible(r)? {
-                    hi = mid;
-                } else {
-                    lo = mid + 1;
-                }
-            }
-            out.dmax_nmi = Some(devs.get(lo).copied());
-        }
-    }
-
-    // Separation: continuous, so bisection.
-    if rules.traffic().len() != 0 && rules.limits.separation_nmi > 0.0 {
-        let with_sep = |s: f64| {
-            let mut r = rules.clone();
-            r.limits.separation_nmi = s;
-            r
-        };
-        if feasible(with_sep(0.0))? {
-            let (mut lo, mut hi) = (0.0, rules.limits.separation_nmi);
-            while hi - lo > 0.01 {
-                let mid = 0.5 * (lo + hi);
-                if feasible(with_sep(mid))? {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            out.separation_nmi = Some((lo * 100.0).floor() / 100.0);
-        }
-    }
-    Ok(out)
 }
 
 #[cfg(test)]

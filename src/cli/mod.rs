@@ -8,14 +8,16 @@ pub mod report;
 
 use crate::error::Error;
 use clap::{Parser, Subcommand, ValueEnum};
-use skyroute_core::plan::{plan, relaxations};
+use skyroute_core::plan::plan;
 use skyroute_core::random::{RandomSpec, random_scenario};
+use skyroute_core::relax::{RelaxOptions, relaxations};
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
 use skyroute_core::search::{Heuristic, SearchOptions};
 use skyroute_core::simulation::fly;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Duration;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -86,9 +88,17 @@ pub enum Command {
         /// Move directions: 8, 16 or 32.
         #[arg(long)]
         neighborhood: Option<u32>,
+        /// Depart from the start gate this many seconds after t = 0 (what
+        /// traffic and moving weather are timed from), 0 to 86400.
+        #[arg(long, value_name = "SECONDS")]
+        delay: Option<f64>,
         /// Use Dijkstra's algorithm (H = 0) instead of A*.
         #[arg(long)]
         dijkstra: bool,
+        /// Wall-clock seconds for the search of changes that would give a
+        /// route, when there is none.
+        #[arg(long, value_name = "SECONDS", default_value_t = skyroute_core::relax::DEFAULT_BUDGET_S)]
+        relax_budget: f64,
         #[arg(long, value_enum, default_value_t = PlanFormat::Text)]
         format: PlanFormat,
     },
@@ -147,6 +157,29 @@ fn search_options(dijkstra: bool) -> SearchOptions {
         },
         ..SearchOptions::default()
     }
+}
+
+/// Runs `work`; when stderr is a terminal and it takes over a second, says
+/// on stderr what is being done until it ends (the line is then cleared).
+fn with_progress<T>(what: &str, work: impl FnOnce() -> T) -> T {
+    use std::io::IsTerminal;
+    use std::sync::mpsc;
+    if !std::io::stderr().is_terminal() {
+        return work();
+    }
+    let (done, wait) = mpsc::channel::<()>();
+    let what = what.to_string();
+    let shown = std::thread::spawn(move || {
+        if wait.recv_timeout(Duration::from_secs(1)).is_err() {
+            eprint!("skyroute: {what}...");
+            let _ = wait.recv();
+            eprint!("\r\x1b[2K");
+        }
+    });
+    let out = work();
+    let _ = done.send(());
+    let _ = shown.join();
+    out
 }
 
 fn usage_error(msg: String) -> ExitCode {
@@ -317,9 +350,19 @@ pub fn run(cli: Cli) -> ExitCode {
             dmax,
             sep,
             neighborhood,
+            delay,
             dijkstra,
+            relax_budget,
             format,
         } => {
+            let budget = match relax_budget {
+                b if b.is_finite() && b > 0.0 && b <= 86_400.0 => Duration::from_secs_f64(b),
+                b => {
+                    return usage_error(format!(
+                        "--relax-budget: expected seconds above 0 and at most 86400, found {b}"
+                    ));
+                }
+            };
             let mut s = match load(&file) {
                 Ok(s) => s,
                 Err(code) => return code,
@@ -329,10 +372,19 @@ pub fn run(cli: Cli) -> ExitCode {
             }
             let in_file =
                 |e: &dyn std::fmt::Display| usage_error(format!("{}: {e}", file.display()));
-            let rules = match Rules::for_scenario(&s) {
+            let mut rules = match Rules::for_scenario(&s) {
                 Ok(r) => r,
                 Err(e) => return in_file(&e),
             };
+            match delay {
+                None => {}
+                Some(d) if d.is_finite() && (0.0..=86_400.0).contains(&d) => rules.t0 = d,
+                Some(d) => {
+                    return usage_error(format!(
+                        "--delay: expected seconds from 0 to 86400, found {d}"
+                    ));
+                }
+            }
             let p = match plan(&rules, search_options(dijkstra)) {
                 Ok(p) => p,
                 Err(e) => return in_file(&e),
@@ -340,7 +392,13 @@ pub fn run(cli: Cli) -> ExitCode {
             let relax = if p.found() {
                 None
             } else {
-                match relaxations(&rules, search_options(dijkstra)) {
+                let options = RelaxOptions {
+                    search: search_options(dijkstra),
+                    budget,
+                };
+                match with_progress("searching for changes that give a route", || {
+                    relaxations(&rules, options)
+                }) {
                     Ok(r) => Some(r),
                     Err(e) => return in_file(&e),
                 }

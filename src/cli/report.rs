@@ -2,7 +2,8 @@
 //! GeoJSON for scripts.
 
 use serde_json::{Value, json};
-use skyroute_core::plan::{Plan, Relaxations, Separation};
+use skyroute_core::plan::{Plan, Separation};
+use skyroute_core::relax::Relaxations;
 use skyroute_core::rules::{Rule, Rules};
 use skyroute_core::simulation::Flight;
 use std::fmt::Write;
@@ -36,7 +37,8 @@ fn relax_json(relax: &Relaxations) -> Value {
             Some(None) => json!("none"),
             None => Value::Null,
         },
-        "separation_nmi": relax.separation_nmi,
+        "departure_delay_s": relax.departure_delay_s,
+        "stopped": relax.stopped.map(|r| r.as_str()),
     })
 }
 
@@ -178,32 +180,52 @@ pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
                 let _ = writeln!(s, "  {:<11} {}", r.as_str(), plan.stats.rejected_by(r));
             }
             if let Some(x) = relax {
-                let _ = writeln!(s, "smallest relaxation that gives a route (each alone):");
+                // Rounded up, so that the value shown gives the route.
+                let up = |x: f64| (x * 100.0).ceil() / 100.0;
+                let _ = writeln!(s, "changes that give a route (each alone, each planned):");
                 let _ = writeln!(
                     s,
                     "  Amax:       {}",
-                    x.amax_deg
-                        .map_or("none works".into(), |a| format!("{a:.2} deg"))
+                    x.amax_deg.map_or("none works".into(), |a| format!(
+                        "{:.2} deg (--amax {a})",
+                        up(a)
+                    ))
                 );
                 let _ = writeln!(
                     s,
                     "  Dmax:       {}",
                     match x.dmax_nmi {
-                        Some(Some(d)) => format!("{d:.2} nmi"),
-                        Some(None) => "only no limit".into(),
+                        Some(Some(d)) => format!("{:.2} nmi (--dmax {d})", up(d)),
+                        Some(None) => "only no limit (--dmax none)".into(),
                         None if rules.limits.dmax_nmi.is_none() => "not limited".into(),
                         None => "none works".into(),
                     }
                 );
                 let _ = writeln!(
                     s,
-                    "  separation: {}",
-                    match x.separation_nmi {
-                        Some(d) => format!("{d:.2} nmi or less"),
-                        None if rules.traffic().len() == 0 => "n/a (no traffic)".into(),
-                        None => "none works".into(),
+                    "  departure:  {}",
+                    match x.departure_delay_s {
+                        Some(d) => format!("{d:.0} s later (--delay {d})"),
+                        None if rules.time.is_none() => "n/a (nothing moves)".into(),
+                        None => format!(
+                            "no delay up to {:.0} min works",
+                            skyroute_core::relax::MAX_DELAY_S / 60.0
+                        ),
                     }
                 );
+                let _ = writeln!(
+                    s,
+                    "  separation: never lowered ({:.2} nmi is the minimum)",
+                    rules.limits.separation_nmi
+                );
+                if let Some(r) = x.stopped {
+                    let _ = writeln!(
+                        s,
+                        "  (the search stopped at its time budget while trying {}: what it \
+                         shows planned, but may not be the least; raise --relax-budget)",
+                        r.as_str()
+                    );
+                }
             }
         }
     }

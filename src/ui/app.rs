@@ -5,7 +5,8 @@
 use crate::error::Error;
 use skyroute_core::model::airspace::{CellId, Weather};
 use skyroute_core::model::geometry::Vec2;
-use skyroute_core::plan::{NoRoute, Plan, PlanOutcome, Relaxations, relaxations};
+use skyroute_core::plan::{NoRoute, Plan, PlanOutcome};
+use skyroute_core::relax::{RelaxOptions, Relaxations, relaxations};
 use skyroute_core::rules::{CompiledAirspace, Rules};
 use skyroute_core::scenario::Scenario;
 use skyroute_core::search::{JumpPoints, Outcome, Search, SearchOptions, Step};
@@ -126,6 +127,10 @@ pub struct App {
     pub(in crate::ui) viewport: (u16, u16),
 }
 
+/// How long a replan without a route may search for changes that would
+/// give one ([`relaxations`]); the UI waits for it.
+pub const RELAX_BUDGET: Duration = Duration::from_secs(1);
+
 /// Expansions per frame when the search is animated.
 pub const ANIMATION_STEPS: u64 = 25;
 
@@ -202,7 +207,12 @@ impl App {
         let relax = if plan.found() {
             None
         } else {
-            relaxations(&self.rules, SearchOptions::default()).ok()
+            // A short budget: the UI waits for it.
+            let options = RelaxOptions {
+                budget: RELAX_BUDGET,
+                ..RelaxOptions::default()
+            };
+            relaxations(&self.rules, options).ok()
         };
         let old = std::mem::replace(&mut self.plan, PlanView { plan, relax });
         if old.plan.stats.expanded > 0 {

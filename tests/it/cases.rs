@@ -2,7 +2,8 @@
 //! and each shows the rule it was made for binding: the route with the limit
 //! differs from, and costs more than, the route without it.
 
-use skyroute_core::plan::{Plan, plan, relaxations};
+use skyroute_core::plan::{Plan, plan};
+use skyroute_core::relax::{RelaxOptions, relaxations};
 use skyroute_core::rules::Rules;
 use skyroute_core::scenario::Scenario;
 use skyroute_core::search::SearchOptions;
@@ -133,7 +134,7 @@ fn no_route_says_why_and_what_would_help() {
     let p = plan(&rules, SearchOptions::default()).unwrap();
     assert!(!p.found());
     assert!(p.stats.rejected_by(skyroute_core::rules::Rule::Dmax) > 0);
-    let r = relaxations(&rules, SearchOptions::default()).unwrap();
+    let r = relaxations(&rules, RelaxOptions::default()).unwrap();
     let d = r
         .dmax_nmi
         .expect("a looser Dmax helps")

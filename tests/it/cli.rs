@@ -123,7 +123,9 @@ fn no_route_exits_3_and_says_why() {
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("route:    none"), "{text}");
     assert!(text.contains("dmax"), "{text}");
-    assert!(text.contains("smallest relaxation"), "{text}");
+    assert!(text.contains("changes that give a route"), "{text}");
+    assert!(text.contains("Dmax:       10.00 nmi (--dmax 10)"), "{text}");
+    assert!(text.contains("separation: never lowered"), "{text}");
     let v = json(&skyroute(&[
         "plan",
         "scenarios/no_route.toml",
@@ -133,6 +135,11 @@ fn no_route_exits_3_and_says_why() {
     assert_eq!(v["status"], "no_path");
     assert!(v["why"]["rejected"]["dmax"].as_u64().unwrap() > 0);
     assert!(v["why"]["relaxations"]["dmax_nmi"].as_f64().unwrap() > 4.0);
+    assert!(v["why"]["relaxations"].get("separation_nmi").is_none());
+    assert_eq!(v["why"]["relaxations"]["stopped"], serde_json::Value::Null);
+    // The flag printed applies it: the plan finds a route.
+    let out = skyroute(&["plan", "scenarios/no_route.toml", "--dmax", "10"]);
+    assert_eq!(out.status.code(), Some(0));
 }
 
 #[test]
@@ -289,4 +296,30 @@ fn movingai_refuses_two_maps_and_names_a_missing_file() {
     let out = skyroute(&["movingai", "no/such.map", "no/such.map.scen"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such.map"));
+}
+
+#[test]
+fn plan_delay_starts_the_flight_later_and_bad_values_exit_2() {
+    let v = json(&skyroute(&[
+        "plan",
+        "scenarios/crossing.toml",
+        "--delay",
+        "30",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(v["status"], "found");
+    assert_eq!(v["waypoints"][0]["t_s"], 30.0);
+    assert!(v["min_separation_nmi"].as_f64().unwrap() >= 5.0);
+    for args in [
+        ["--delay", "nan"],
+        ["--delay", "1e9"],
+        ["--relax-budget", "0"],
+        ["--relax-budget", "inf"],
+    ] {
+        let out = skyroute(&["plan", "scenarios/crossing.toml", args[0], args[1]]);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(args[0]) && err.contains("expected"), "{err}");
+    }
 }

@@ -20,6 +20,7 @@
 //! Beside this crate stays one binary of its own: `tests/alloc.rs` (it
 //! installs a counting global allocator, which would serve every test here).
 
+mod advice;
 mod cases;
 mod changed_in_code;
 mod cli;

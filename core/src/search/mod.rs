@@ -92,6 +92,7 @@ use crate::rules::{MAX_MOVES, Nearby, Rule, Rules};
 use bits::ColRow;
 use labels::Labels;
 use plain::Popped;
+use std::time::Instant;
 
 /// An index into the state array, or [`START`].
 pub type StateId = u32;
@@ -380,10 +381,36 @@ impl Search {
     /// expansions. Should that find no route, the plain search runs too,
     /// so that the counts of rejected moves say why.
     pub fn run(&mut self) -> Option<Route> {
+        self.run_until(None)
+            .expect("a search without a deadline runs to its end")
+    }
+
+    /// [`Search::run`], given up at `deadline` if it has not ended by
+    /// then: `None` when it was (the search is then left where it stopped;
+    /// reset it before using it again). The clock is read every 1,024
+    /// expansions; the plain search of a grid without headings or time
+    /// (bounded by the grid's cells) is not interrupted.
+    pub fn run_until(&mut self, deadline: Option<Instant>) -> Option<Option<Route>> {
+        let out_of_time = || deadline.is_some_and(|d| Instant::now() >= d);
         self.record = false;
+        let ended = |search: &mut Search| -> bool {
+            let mut n = 0u32;
+            loop {
+                if !matches!(search.step(), Step::Expanded(_)) {
+                    return true;
+                }
+                n += 1;
+                if n.is_multiple_of(1024) && out_of_time() {
+                    return false;
+                }
+            }
+        };
         if self.status == Status::NotStarted && self.will_jump() {
             self.jumping = true;
-            while let Step::Expanded(_) = self.step() {}
+            if !ended(self) {
+                self.record = true;
+                return None;
+            }
             if !matches!(self.status, Status::Found(_)) {
                 let rules = self.rules.clone();
                 self.reset(rules).expect("the same query fitted before");
@@ -395,9 +422,9 @@ impl Search {
                 self.run_plain();
             }
         }
-        while let Step::Expanded(_) = self.step() {}
+        let done = ended(self);
         self.record = true;
-        self.route()
+        done.then(|| self.route())
     }
 
     /// When [`Search::run`] searches by jump points ([`JumpPoints::Auto`]

@@ -72,23 +72,29 @@ pub(super) fn plan_lines(
             ]));
             if let Some(x) = &view.relax {
                 let mut opts = Vec::new();
+                // Rounded up, so that the value shown gives the route.
+                let up = |x: f64| (x * 10.0).ceil() / 10.0;
                 if let Some(a) = x.amax_deg {
-                    opts.push(text(look, &format!("Amax {a:.1}°")));
+                    opts.push(text(look, &format!("Amax {:.1}°", up(a))));
                 }
                 match x.dmax_nmi {
-                    Some(Some(d)) => opts.push(format!("Dmax {d:.1} nmi")),
+                    Some(Some(d)) => opts.push(format!("Dmax {:.1} nmi", up(d))),
                     Some(None) => opts.push("Dmax off".into()),
                     None => {}
                 }
-                if let Some(s) = x.separation_nmi {
-                    opts.push(format!("sep {s:.2} nmi"));
+                if let Some(d) = x.departure_delay_s {
+                    opts.push(format!("depart {d:.0} s later"));
                 }
                 lines.push(Line::from(vec![
                     head(""),
-                    Span::raw(if opts.is_empty() {
-                        "no single relaxation helps".to_string()
-                    } else {
-                        format!("route with: {}", opts.join(" or "))
+                    Span::raw(match (opts.is_empty(), x.stopped.is_some()) {
+                        (true, false) => "no single change helps".to_string(),
+                        (true, true) => "no change found in time".to_string(),
+                        (false, stopped) => format!(
+                            "route with: {}{}",
+                            opts.join(" or "),
+                            if stopped { " (search cut short)" } else { "" }
+                        ),
                     }),
                 ]));
             }
