@@ -27,6 +27,62 @@ pub enum Error {
         #[source]
         source: std::io::Error,
     },
+    /// A path that names no regular file: a directory, a FIFO, a device or
+    /// a socket. Refused before it is opened for reading (a FIFO would wait
+    /// for a writer; a device such as `/dev/zero` never ends).
+    #[error("{}: cannot read {kind}: expected a regular file", path.display())]
+    NotAFile {
+        /// The path, as it was named.
+        path: PathBuf,
+        /// What it names, such as `a FIFO (named pipe)` or `a directory`.
+        kind: &'static str,
+    },
+    /// A file larger than the input limit ([`crate::load::DEFAULT_MAX_INPUT_MIB`]
+    /// MiB, or what [`crate::load::MAX_INPUT_MIB_VAR`] sets). Refused before it
+    /// is read, or as soon as it has given more than the limit.
+    #[error(
+        "{}: {}: set SKYROUTE_MAX_INPUT_MIB to a larger number of MiB to read it",
+        path.display(),
+        too_large(*size, *limit)
+    )]
+    TooLarge {
+        /// The file, as it was named.
+        path: PathBuf,
+        /// Its size in bytes; `None` when it gave more bytes than it said
+        /// it had (it grew, or it is a file such as those of `/proc`).
+        size: Option<u64>,
+        /// The limit, in bytes.
+        limit: u64,
+    },
+    /// A value of [`crate::load::MAX_INPUT_MIB_VAR`] that is not a whole
+    /// number of MiB from 1 to the ceiling.
+    #[error(
+        "SKYROUTE_MAX_INPUT_MIB: expected a whole number of MiB from 1 to {max_mib}, found `{value}`"
+    )]
+    InputLimit {
+        /// The value, as it was set.
+        value: String,
+        /// The largest it may be, [`crate::load::MAX_INPUT_MIB_CEILING`].
+        max_mib: u64,
+    },
+}
+
+/// The middle of [`Error::TooLarge`]'s message: the size, and the limit
+/// in MiB.
+fn too_large(size: Option<u64>, limit: u64) -> String {
+    const MIB: u64 = 1 << 20;
+    let limit = if limit.is_multiple_of(MIB) {
+        format!("{} MiB", limit / MIB)
+    } else {
+        format!("{limit} bytes")
+    };
+    match size {
+        Some(n) => format!(
+            "the file has {n} bytes ({:.1} MiB), more than the input limit of {limit}",
+            n as f64 / MIB as f64
+        ),
+        None => format!("the file has more bytes than the input limit of {limit}"),
+    }
 }
 
 /// A result whose error is [`Error`].
