@@ -23,6 +23,8 @@
 mod cases;
 mod cli;
 mod e2e_tmux;
+#[cfg(unix)] // FIFOs, modes and symlinks.
+mod files;
 mod jump;
 mod layout;
 mod movingai;
