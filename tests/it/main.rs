@@ -25,6 +25,8 @@ mod cases;
 mod changed_in_code;
 mod cli;
 mod e2e_tmux;
+#[cfg(unix)] // FIFOs, modes and symlinks.
+mod files;
 mod jump;
 mod layout;
 mod map_gates;
