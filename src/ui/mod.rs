@@ -30,7 +30,38 @@ use std::time::{Duration, Instant};
 use theme::Look;
 
 /// A frame while animating: about 30 per second.
-const FRAME: Duration = Duration::from_millis(33);
+pub const FRAME: Duration = Duration::from_millis(33);
+
+/// The most time one tick carries: a stall (a long replan, a suspended
+/// process) slows the animation down rather than making it jump.
+pub const MAX_TICK: Duration = Duration::from_millis(264);
+
+/// The time each animation tick covers: the time since the tick before
+/// while the app animates, and none of the time it sat idle (paused, or
+/// waiting for a key), so that a flight started or resumed after a wait
+/// starts where it was.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FrameClock {
+    /// When the last tick was, while animating.
+    last: Option<Instant>,
+}
+
+impl FrameClock {
+    /// The tick's time at `now`, if the app animates: none for the first
+    /// tick of an animation, then the time since the tick before, at most
+    /// [`MAX_TICK`]. Not animating forgets the last tick.
+    pub fn tick(&mut self, animating: bool, now: Instant) -> Option<Duration> {
+        if !animating {
+            self.last = None;
+            return None;
+        }
+        let dt = self.last.map_or(Duration::ZERO, |t| {
+            now.saturating_duration_since(t).min(MAX_TICK)
+        });
+        self.last = Some(now);
+        Some(dt)
+    }
+}
 
 /// Runs the UI until the user quits. The terminal is restored whatever
 /// happens (ratatui's panic hook restores it before a panic is reported).
@@ -49,7 +80,7 @@ pub fn run(app: App, look: Look) -> Result<(), Error> {
 }
 
 fn event_loop(terminal: &mut ratatui::DefaultTerminal, mut app: App, look: Look) -> io::Result<()> {
-    let mut last = Instant::now();
+    let mut clock = FrameClock::default();
     let mut quit = false;
     loop {
         let frame = terminal.draw(|f| render(&app, look, f.area(), f.buffer_mut()))?;
@@ -73,11 +104,9 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, mut app: App, look: Look)
         {
             quit |= dispatch(&mut app, a).is_break();
         }
-        let now = Instant::now();
-        if app.is_animating() {
-            quit |= dispatch(&mut app, Action::Tick(now - last)).is_break();
+        if let Some(dt) = clock.tick(app.is_animating(), Instant::now()) {
+            quit |= dispatch(&mut app, Action::Tick(dt)).is_break();
         }
-        last = now;
     }
 }
 

@@ -56,6 +56,13 @@ impl Session {
             sleep(Duration::from_millis(100));
         }
     }
+
+    /// A tmux format of the pane, such as `#{alternate_on}`.
+    fn format(&self, f: &str) -> String {
+        self.tmux(&["display-message", "-p", "-t", &self.0, f])
+            .trim()
+            .to_string()
+    }
 }
 
 impl Drop for Session {
@@ -205,4 +212,70 @@ fn a_panic_in_the_ui_gives_the_terminal_back() {
     );
     // Cooked mode and echo are back: what is typed shows, Enter runs it.
     assert_eq!(modes(&s, "after"), "icanon echo", "raw mode was left");
+}
+
+/// The UI of case 1, started in the session's shell from `/`.
+fn open_case1(s: &Session) -> String {
+    let bin = env!("CARGO_BIN_EXE_skyroute");
+    s.send(&[&format!("cd / && {bin}"), "Enter"]);
+    s.wait_for("Amax 45°")
+}
+
+/// Sends `key` until the UI is gone (a key that arrives within the
+/// escape timeout of an unfinished sequence may end it, as a terminal's
+/// key would), at most five times; then [`shell_is_back`].
+fn quit_with(s: &Session, key: &str) {
+    let mut gone = false;
+    for _ in 0..5 {
+        sleep(Duration::from_millis(300));
+        s.send(&[key]);
+        let t = Instant::now();
+        while t.elapsed() < Duration::from_secs(2) {
+            if !s.screen().contains("30 x 30 cells") {
+                gone = true;
+                break;
+            }
+            sleep(Duration::from_millis(100));
+        }
+        if gone {
+            break;
+        }
+    }
+    assert!(gone, "`{key}` never quit:\n{}", s.screen());
+    shell_is_back(s);
+}
+
+/// Checks that the shell is back, off the alternate screen, and that the
+/// UI exited 0.
+fn shell_is_back(s: &Session) {
+    s.send(&["echo shell-is-back-$?", "Enter"]);
+    s.wait_for("shell-is-back-0");
+    assert_eq!(
+        s.format("#{alternate_on}"),
+        "0",
+        "the alternate screen is still on"
+    );
+}
+
+/// The first line of the pane that holds `prefix`, from it on.
+fn line_of(screen: &str, prefix: &str) -> Option<String> {
+    screen
+        .lines()
+        .find_map(|l| l.find(prefix).map(|i| l[i..].trim_end().to_string()))
+}
+
+#[test]
+fn the_flight_starts_from_zero_however_long_the_ui_sat_idle() {
+    let s = shell("idle");
+    open_case1(&s);
+    // Idle, then play and pause at once: the flight has barely moved.
+    sleep(Duration::from_secs(3));
+    s.send(&["Space", "Space"]);
+    let pane = s.wait_for("x8  paused");
+    let clock = line_of(&pane, "Flight").expect("the flight's line");
+    assert!(
+        clock.starts_with("Flight  t 0:00 /"),
+        "the idle time went into the flight: {clock}"
+    );
+    quit_with(&s, "q");
 }

@@ -813,3 +813,37 @@ fn the_inspector_knows_the_start_gate() {
     let f = frame(&a, 120, 40);
     assert!(f.contains("expanded: G 0.00"), "{f}");
 }
+
+#[test]
+fn a_tick_carries_the_time_spent_animating_not_the_time_idle() {
+    use skyroute::ui::{FRAME, FrameClock, MAX_TICK};
+    use std::time::{Duration, Instant};
+    let t0 = Instant::now();
+    let at = |s: f64| t0 + Duration::from_secs_f64(s);
+    let mut clock = FrameClock::default();
+    // Idle for 85 s: no ticks.
+    assert_eq!(clock.tick(false, at(0.0)), None);
+    assert_eq!(clock.tick(false, at(85.0)), None);
+    // Space: the first tick carries nothing, the next a frame.
+    assert_eq!(clock.tick(true, at(85.0)), Some(Duration::ZERO));
+    assert_eq!(clock.tick(true, at(85.0) + FRAME), Some(FRAME));
+    // Paused for 20 s, resumed: nothing again.
+    assert_eq!(clock.tick(false, at(86.0)), None);
+    assert_eq!(clock.tick(true, at(106.0)), Some(Duration::ZERO));
+    // A stall while animating is cut to MAX_TICK.
+    assert_eq!(clock.tick(true, at(116.0)), Some(MAX_TICK));
+
+    // Through the app: idle, then Space and the loop's first tick; the
+    // flight starts at t = 0.
+    let mut a = app("case1.toml");
+    let mut clock = FrameClock::default();
+    assert_eq!(clock.tick(a.is_animating(), at(0.0)), None);
+    update(&mut a, Action::TogglePlay);
+    let dt = clock.tick(a.is_animating(), at(20.0)).expect("playing");
+    update(&mut a, Action::Tick(dt));
+    assert_eq!(a.playback().unwrap().sim().now(), 0.0);
+    let dt = clock.tick(a.is_animating(), at(21.0)).unwrap();
+    update(&mut a, Action::Tick(dt));
+    let t = a.playback().unwrap().sim().now();
+    assert!(t > 0.0 && t <= 8.0 * MAX_TICK.as_secs_f64(), "{t}");
+}
