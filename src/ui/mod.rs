@@ -9,6 +9,7 @@
 mod action;
 pub mod app;
 mod effect;
+pub mod input;
 pub mod keymap;
 pub mod layout;
 pub mod render;

@@ -847,3 +847,172 @@ fn a_tick_carries_the_time_spent_animating_not_the_time_idle() {
     let t = a.playback().unwrap().sim().now();
     assert!(t > 0.0 && t <= 8.0 * MAX_TICK.as_secs_f64(), "{t}");
 }
+
+/// A decoded key as the key table has it (Ctrl held or not).
+fn key_of(k: &ratatui::crossterm::event::KeyEvent) -> Key {
+    Key {
+        code: k.code,
+        ctrl: k
+            .modifiers
+            .contains(ratatui::crossterm::event::KeyModifiers::CONTROL),
+    }
+}
+
+/// The keys a decoder gives for bytes fed at `t`.
+fn decode(d: &mut skyroute::ui::input::Decoder, bytes: &[u8], t: std::time::Instant) -> Vec<Key> {
+    d.feed(bytes, t);
+    let mut keys = Vec::new();
+    while let Some(k) = d.next_key() {
+        keys.push(key_of(&k));
+    }
+    keys
+}
+
+#[test]
+fn unfinished_sequences_end_after_the_escape_timeout_and_swallow_no_key() {
+    use ratatui::crossterm::event::KeyCode;
+    use skyroute::ui::input::{Decoder, ESCAPE_TIMEOUT};
+    use std::time::Instant;
+    let q = Key {
+        code: KeyCode::Char('q'),
+        ctrl: false,
+    };
+    let ctrl_c = Key {
+        code: KeyCode::Char('c'),
+        ctrl: true,
+    };
+    let esc = Key {
+        code: KeyCode::Esc,
+        ctrl: false,
+    };
+    // The three that wedged crossterm's parser (the paste marker is a
+    // whole sequence: dropped at once), and a few more.
+    for seq in [
+        &b"\x1b[<"[..],
+        b"\x1b[?",
+        b"\x1b[200~",
+        b"\x1b[<35;10",
+        b"\x1b[1;",
+        b"\xe2\x82",
+    ] {
+        let t = Instant::now();
+        let later = t + ESCAPE_TIMEOUT;
+        let mut d = Decoder::new();
+        assert!(decode(&mut d, seq, t).is_empty(), "{seq:?}");
+        let whole = seq == b"\x1b[200~";
+        assert_eq!(d.deadline(), (!whole).then_some(later), "{seq:?}");
+        // A control inside is the key it is, at once.
+        assert_eq!(decode(&mut d, b"\x03", t), [ctrl_c], "{seq:?}");
+        // A key after the timeout is that key.
+        assert_eq!(decode(&mut d, b"q", later), [q], "{seq:?}");
+        assert!(!d.is_pending() && d.deadline().is_none(), "{seq:?}");
+        // Esc inside starts a new sequence, a lone Esc is Esc in time.
+        assert!(decode(&mut d, seq, t).is_empty());
+        assert!(decode(&mut d, b"\x1b", t).is_empty());
+        d.expire(later);
+        assert_eq!(d.next_key().map(|k| key_of(&k)), Some(esc), "{seq:?}");
+    }
+}
+
+#[test]
+fn keys_decode_and_sequences_that_are_no_key_are_dropped_whole() {
+    use ratatui::crossterm::event::KeyCode;
+    use skyroute::ui::input::Decoder;
+    use std::time::Instant;
+    let code = |code| Key { code, ctrl: false };
+    let ch = |c| code(KeyCode::Char(c));
+    let t = Instant::now();
+    let mut d = Decoder::new();
+    assert_eq!(
+        decode(
+            &mut d,
+            b"aQ \r\x1b[A\x1bOB\x1b[1;5C\x1b[D\x1b[3~\x1b[15~\x03",
+            t
+        ),
+        [
+            ch('a'),
+            ch('Q'),
+            ch(' '),
+            code(KeyCode::Enter),
+            code(KeyCode::Up),
+            code(KeyCode::Down),
+            Key {
+                code: KeyCode::Right,
+                ctrl: true
+            },
+            code(KeyCode::Left),
+            code(KeyCode::Delete),
+            code(KeyCode::F(5)),
+            Key {
+                code: KeyCode::Char('c'),
+                ctrl: true
+            },
+        ]
+    );
+    // A mouse report, a device report, a paste marker, a colour query's
+    // reply form with an intermediate: nothing, and `q` after each.
+    assert_eq!(
+        decode(
+            &mut d,
+            b"\x1b[<0;12;7Mq\x1b[?2026;2$yq\x1b[200~q\x1b[201~q\x1b[2 qq",
+            t
+        ),
+        [ch('q'), ch('q'), ch('q'), ch('q'), ch('q')]
+    );
+    // UTF-8, whole or split across reads; a stray continuation byte is
+    // dropped.
+    assert_eq!(decode(&mut d, "é".as_bytes(), t), [ch('é')]);
+    assert!(decode(&mut d, b"\xe2\x9c", t).is_empty());
+    assert_eq!(decode(&mut d, b"\x88\x80q", t), [ch('✈'), ch('q')]);
+    // Two Escs in a row: one now, one in time.
+    assert_eq!(decode(&mut d, b"\x1b\x1b", t), [code(KeyCode::Esc)]);
+    assert!(d.is_pending());
+}
+
+#[test]
+fn a_long_sequence_is_read_to_its_end_without_being_kept() {
+    use skyroute::ui::input::{Decoder, MAX_SEQUENCE};
+    use std::time::Instant;
+    let t = Instant::now();
+    let mut d = Decoder::new();
+    let mut bytes = b"\x1b[".to_vec();
+    bytes.extend(std::iter::repeat_n(b'1', 100 * MAX_SEQUENCE));
+    bytes.extend(b"Aq");
+    let keys = decode(&mut d, &bytes, t);
+    assert_eq!(keys.len(), 1, "{keys:?}");
+    assert_eq!(keys[0].code, ratatui::crossterm::event::KeyCode::Char('q'));
+}
+
+proptest::proptest! {
+    #![proptest_config(crate::support::proptest_config(512, 8192))]
+
+    /// Whatever bytes came before, Ctrl-C comes out at once, and after the
+    /// escape timeout the decoder holds nothing and `q` is `q`.
+    #[test]
+    fn no_bytes_wedge_the_decoder(bytes in proptest::collection::vec(
+        // Any byte, or one that means something in a sequence.
+        proptest::prop_oneof![
+            proptest::prelude::any::<u8>(),
+            proptest::sample::select(b"\x1b[O<?;:0129~ $AMmu\x03\x18\x1a\x7f\xe2\x82".to_vec()),
+        ],
+        0..64,
+    )) {
+        use ratatui::crossterm::event::KeyCode;
+        use skyroute::ui::input::{Decoder, ESCAPE_TIMEOUT};
+        use std::time::Instant;
+        let t = Instant::now();
+        let mut d = Decoder::new();
+        decode(&mut d, &bytes, t);
+        let keys = decode(&mut d, b"\x03", t);
+        proptest::prop_assert_eq!(
+            keys.last().copied(),
+            Some(Key { code: KeyCode::Char('c'), ctrl: true }),
+            "{:?}", keys
+        );
+        d.expire(t + ESCAPE_TIMEOUT);
+        while d.next_key().is_some() {}
+        proptest::prop_assert!(!d.is_pending() && d.deadline().is_none());
+        let keys = decode(&mut d, b"q", t + ESCAPE_TIMEOUT);
+        proptest::prop_assert_eq!(keys, vec![Key { code: KeyCode::Char('q'), ctrl: false }]);
+    }
+}
