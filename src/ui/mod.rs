@@ -3,8 +3,9 @@
 //! (which returns an [`Effect`] instead of doing I/O), the effects
 //! performed by [`dispatch`], the key table in [`keymap`], a pure
 //! [`render`](mod@render) of the state into a Buffer, and the look of each
-//! layer in [`theme`]. This module owns the terminal: it sets it up, runs
-//! the event loop, and restores it on every exit path, a panic included.
+//! layer in [`theme`]. This module runs the event loop; `terminal.rs` holds
+//! the terminal (set up, read through the key decoder of [`input`], and
+//! restored on every exit path: a quit, an error, a panic).
 
 mod action;
 pub mod app;
@@ -13,6 +14,7 @@ pub mod input;
 pub mod keymap;
 pub mod layout;
 pub mod render;
+mod terminal;
 pub mod theme;
 mod update;
 mod widgets;
@@ -23,11 +25,12 @@ pub use update::update;
 
 use crate::error::Error;
 use app::App;
-use ratatui::crossterm::event::{self, Event, KeyEventKind};
+use ratatui::crossterm::event::KeyEventKind;
 use render::render;
 use std::io;
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
+use terminal::{Input, Session};
 use theme::Look;
 
 /// A frame while animating: about 30 per second.
@@ -65,45 +68,43 @@ impl FrameClock {
 }
 
 /// Runs the UI until the user quits. The terminal is restored whatever
-/// happens (ratatui's panic hook restores it before a panic is reported).
+/// happens, a panic included (before it is reported).
 pub fn run(app: App, look: Look) -> Result<(), Error> {
-    let mut terminal = match ratatui::try_init() {
-        Ok(t) => t,
-        Err(e) => {
-            // It may have got as far as raw mode: undo what it did.
-            ratatui::restore();
-            return Err(Error::Terminal(e));
-        }
-    };
-    let result = event_loop(&mut terminal, app, look);
-    ratatui::restore();
+    let mut session = Session::open().map_err(Error::Terminal)?;
+    let result = event_loop(&mut session, app, look);
+    session.close();
     result.map_err(Error::Terminal)
 }
 
-fn event_loop(terminal: &mut ratatui::DefaultTerminal, mut app: App, look: Look) -> io::Result<()> {
+fn event_loop(session: &mut Session, mut app: App, look: Look) -> io::Result<()> {
     let mut clock = FrameClock::default();
     let mut quit = false;
     loop {
-        let frame = terminal.draw(|f| render(&app, look, f.area(), f.buffer_mut()))?;
+        let frame = session
+            .terminal()
+            .draw(|f| render(&app, look, f.area(), f.buffer_mut()))?;
         app.viewport = (frame.area.width, frame.area.height);
         if quit {
             return Ok(());
         }
-        // Idle, block on input (no CPU); animating, wake for the next frame.
-        let ev = if app.is_animating() {
-            if event::poll(FRAME)? {
-                Some(event::read()?)
-            } else {
-                None
+        // Idle, wait for input (no CPU); animating, wake for the next frame.
+        let deadline = app.is_animating().then(|| Instant::now() + FRAME);
+        match session.next(deadline)? {
+            Some(Input::Key(k)) => {
+                if k.kind == KeyEventKind::Press
+                    && let Some(a) = keymap::lookup(app.mode, keymap::key_of(&k))
+                {
+                    quit |= dispatch(&mut app, a).is_break();
+                }
             }
-        } else {
-            Some(event::read()?)
-        };
-        if let Some(Event::Key(k)) = ev
-            && k.kind == KeyEventKind::Press
-            && let Some(a) = keymap::lookup(app.mode, keymap::key_of(&k))
-        {
-            quit |= dispatch(&mut app, a).is_break();
+            Some(Input::Closed) => {
+                return Err(io::Error::new(
+                    io::ErrorKind::UnexpectedEof,
+                    "the terminal closed",
+                ));
+            }
+            // A new size is drawn by the next frame.
+            Some(Input::Resized) | None => {}
         }
         if let Some(dt) = clock.tick(app.is_animating(), Instant::now()) {
             quit |= dispatch(&mut app, Action::Tick(dt)).is_break();

@@ -63,6 +63,30 @@ impl Session {
             .trim()
             .to_string()
     }
+
+    /// Waits until the pane shows `what`, changing or not (an animated
+    /// frame never stops changing), and returns the pane.
+    fn wait_seen(&self, what: &str) -> String {
+        let t = Instant::now();
+        loop {
+            let s = self.screen();
+            if s.contains(what) {
+                return s;
+            }
+            if t.elapsed() > Duration::from_secs(20) {
+                panic!("the pane never showed `{what}`; it shows:\n{s}");
+            }
+            sleep(Duration::from_millis(50));
+        }
+    }
+
+    /// Sends bytes as the terminal would (`send-keys -H`, in hex).
+    fn send_bytes(&self, bytes: &[u8]) {
+        let hex: Vec<String> = bytes.iter().map(|b| format!("{b:02x}")).collect();
+        let mut args = vec!["send-keys", "-t", &self.0, "-H"];
+        args.extend(hex.iter().map(String::as_str));
+        self.tmux(&args);
+    }
 }
 
 impl Drop for Session {
@@ -262,6 +286,59 @@ fn line_of(screen: &str, prefix: &str) -> Option<String> {
     screen
         .lines()
         .find_map(|l| l.find(prefix).map(|i| l[i..].trim_end().to_string()))
+}
+
+#[test]
+fn an_unfinished_mouse_report_neither_swallows_q_nor_stops_the_flight() {
+    let s = shell("wedge-mouse");
+    open_case1(&s);
+    s.send(&["Space"]);
+    s.wait_seen("playing");
+    // The start of an SGR mouse report (ESC [ <), and no more of it.
+    s.send_bytes(b"\x1b[<");
+    // The flight goes on: the clock moves.
+    sleep(Duration::from_millis(200));
+    let clock = line_of(&s.wait_seen("playing"), "Flight");
+    sleep(Duration::from_millis(600));
+    let later = s.wait_seen("playing");
+    assert_ne!(
+        line_of(&later, "Flight"),
+        clock,
+        "the flight stopped:\n{later}"
+    );
+    quit_with(&s, "q");
+}
+
+/// Opens case 1, sends `bytes` as the terminal would, and quits with `key`.
+fn after_bytes_quit_with(tag: &str, bytes: &[u8], key: &str) {
+    let s = shell(tag);
+    open_case1(&s);
+    s.send_bytes(bytes);
+    quit_with(&s, key);
+}
+
+#[test]
+fn an_unfinished_private_report_does_not_swallow_ctrl_c() {
+    // The start of a DEC private report (ESC [ ?), as a storm of keys
+    // typed it.
+    after_bytes_quit_with("wedge-private", b"\x1b[?", "C-c");
+}
+
+#[test]
+fn a_paste_that_never_ends_does_not_swallow_esc() {
+    // A bracketed paste's start marker (ESC [ 200 ~), without its end.
+    after_bytes_quit_with("wedge-paste", b"\x1b[200~", "Escape");
+}
+
+#[test]
+fn ctrl_c_inside_an_unfinished_sequence_quits_at_once() {
+    let s = shell("wedge-ctrl-c");
+    open_case1(&s);
+    // ESC [ < then Ctrl-C, in one write: the control is not part of the
+    // sequence.
+    s.send_bytes(b"\x1b[<\x03");
+    s.wait_gone("30 x 30 cells");
+    shell_is_back(&s);
 }
 
 #[test]
