@@ -5,7 +5,7 @@
 //! [`render`](mod@render) of the state into a Buffer, and the look of each
 //! layer in [`theme`]. This module runs the event loop; `terminal.rs` holds
 //! the terminal (set up, read through the key decoder of [`input`], and
-//! restored on every exit path: a quit, an error, a panic).
+//! restored on every exit path: a quit, an error, a panic, a signal).
 
 mod action;
 pub mod app;
@@ -68,11 +68,15 @@ impl FrameClock {
 }
 
 /// Runs the UI until the user quits. The terminal is restored whatever
-/// happens, a panic included (before it is reported).
+/// happens: on a panic (before it is reported), and on SIGTERM, SIGHUP,
+/// SIGINT or SIGQUIT, after which the process ends as the signal would
+/// have ended it (so this does not return then).
 pub fn run(app: App, look: Look) -> Result<(), Error> {
     let mut session = Session::open().map_err(Error::Terminal)?;
     let result = event_loop(&mut session, app, look);
-    session.close();
+    if let Some(signal) = session.close() {
+        terminal::die_of(signal);
+    }
     result.map_err(Error::Terminal)
 }
 
@@ -97,6 +101,8 @@ fn event_loop(session: &mut Session, mut app: App, look: Look) -> io::Result<()>
                     quit |= dispatch(&mut app, a).is_break();
                 }
             }
+            // Leave through `run`, which gives the terminal back.
+            Some(Input::Signal(_)) => return Ok(()),
             Some(Input::Closed) => {
                 return Err(io::Error::new(
                     io::ErrorKind::UnexpectedEof,

@@ -10,8 +10,14 @@
 //!   signals with one `poll(2)`, reads what the terminal has with one
 //!   `read(2)` (so it never blocks in a read), and decodes keys with
 //!   [`Decoder`], which cannot wedge.
-//! - SIGWINCH (noted by a `signal-hook` handler) wakes the loop to redraw
-//!   at the new size.
+//! - SIGTERM, SIGHUP, SIGINT and SIGQUIT are noted by their handlers
+//!   (`signal-hook`) and end the event loop, which leaves through the same
+//!   restore; [`die_of`] then ends the process as the signal would have
+//!   (the shell sees 128 + its number). A second one while the terminal is
+//!   given back ends the process at once, and outside the UI they do what
+//!   they would without it. In raw mode the terminal sends Ctrl-C and
+//!   Ctrl-\ as keys, not signals: these come from `kill` or a hangup.
+//!   SIGWINCH wakes the loop to redraw at the new size.
 
 use super::input::Decoder;
 use ratatui::DefaultTerminal;
@@ -24,13 +30,16 @@ use ratatui::crossterm::terminal::{
 use ratatui::crossterm::{cursor, execute};
 use rustix::event::{PollFd, PollFlags, Timespec, poll};
 use rustix::io::Errno;
-use signal_hook::consts::SIGWINCH;
+use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGWINCH};
 use signal_hook::{flag, low_level};
 use std::io::{self, Read};
 use std::os::unix::net::UnixStream;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, Once, OnceLock};
 use std::time::Instant;
+
+/// The signals that end the UI, the terminal given back first.
+const ENDING_SIGNALS: [i32; 4] = [SIGTERM, SIGHUP, SIGINT, SIGQUIT];
 
 /// What [`Session::next`] found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,13 +47,20 @@ pub(super) enum Input {
     Key(KeyEvent),
     /// The terminal's size changed.
     Resized,
+    /// One of [`ENDING_SIGNALS`] came.
+    Signal(i32),
     /// The terminal is gone (end of input: a hangup).
     Closed,
 }
 
 /// The signal handlers' state, set up once per process.
 struct Signals {
+    /// The ending signal that came, 0 for none.
+    caught: Arc<AtomicUsize>,
     resized: Arc<AtomicBool>,
+    /// Whether an ending signal does what it would without the UI: outside
+    /// a session, and once one has come (the second ends the process).
+    uncaught: Arc<AtomicBool>,
     /// The self-pipe's reading end: a byte for each signal, to wake `poll`.
     wake: UnixStream,
 }
@@ -66,9 +82,21 @@ impl Signals {
         let (wake, write) = UnixStream::pair()?;
         wake.set_nonblocking(true)?;
         let s = Signals {
+            caught: Arc::new(AtomicUsize::new(0)),
             resized: Arc::new(AtomicBool::new(false)),
+            // Until a session starts (and should registering fail half way),
+            // the signals do what they always do.
+            uncaught: Arc::new(AtomicBool::new(true)),
             wake,
         };
+        for sig in ENDING_SIGNALS {
+            // In this order: the default action if uncaught; else note it,
+            // arm the default for a second one, and wake the loop.
+            flag::register_conditional_default(sig, s.uncaught.clone())?;
+            flag::register_usize(sig, s.caught.clone(), sig as usize)?;
+            flag::register(sig, s.uncaught.clone())?;
+            low_level::pipe::register(sig, write.try_clone()?)?;
+        }
         flag::register(SIGWINCH, s.resized.clone())?;
         low_level::pipe::register(SIGWINCH, write)?;
         Ok(s)
@@ -79,6 +107,13 @@ impl Signals {
     fn drain(&self) {
         let mut buf = [0u8; 64];
         while matches!((&self.wake).read(&mut buf), Ok(n) if n > 0) {}
+    }
+
+    fn caught(&self) -> Option<i32> {
+        match self.caught.load(Ordering::SeqCst) {
+            0 => None,
+            s => i32::try_from(s).ok(),
+        }
     }
 }
 
@@ -126,8 +161,10 @@ impl Session {
         let signals = Signals::get()?;
         install_panic_hook();
         signals.drain();
+        signals.caught.store(0, Ordering::SeqCst);
         signals.resized.store(false, Ordering::SeqCst);
         ACTIVE.store(true, Ordering::SeqCst);
+        signals.uncaught.store(false, Ordering::SeqCst);
         let setup = (|| {
             enable_raw_mode()?;
             execute!(io::stdout(), EnterAlternateScreen)?;
@@ -143,6 +180,7 @@ impl Session {
             }),
             Err(e) => {
                 restore();
+                signals.uncaught.store(true, Ordering::SeqCst);
                 Err(e)
             }
         }
@@ -154,10 +192,13 @@ impl Session {
 
     /// The next input, waiting for it until `deadline` (`None` when it
     /// is reached; no deadline waits as long as it takes, using no CPU).
-    /// A resize comes first, then keys in the order typed.
+    /// Signals come first, then keys in the order typed.
     pub(super) fn next(&mut self, deadline: Option<Instant>) -> io::Result<Option<Input>> {
         let stdin = io::stdin();
         loop {
+            if let Some(sig) = self.signals.caught() {
+                return Ok(Some(Input::Signal(sig)));
+            }
             if self.signals.resized.swap(false, Ordering::SeqCst) {
                 return Ok(Some(Input::Resized));
             }
@@ -202,18 +243,22 @@ impl Session {
         }
     }
 
-    /// Gives the terminal back.
-    pub(super) fn close(mut self) {
-        self.finish();
+    /// Gives the terminal back, and tells which ending signal came, if one
+    /// did (for [`die_of`]). From here the signals do what they would
+    /// without the UI.
+    pub(super) fn close(mut self) -> Option<i32> {
+        self.finish()
     }
 
-    fn finish(&mut self) {
+    fn finish(&mut self) -> Option<i32> {
         if !self.closed {
             self.closed = true;
             // Shown through ratatui too, so that its drop has nothing to do.
             let _ = self.terminal.show_cursor();
             restore();
+            self.signals.uncaught.store(true, Ordering::SeqCst);
         }
+        self.signals.caught()
     }
 }
 
@@ -221,4 +266,13 @@ impl Drop for Session {
     fn drop(&mut self) {
         self.finish();
     }
+}
+
+/// Ends the process as `signal` would have had the UI not caught it (the
+/// terminal given back first): the shell sees 128 + its number, and
+/// SIGQUIT dumps core where the system's settings say to.
+pub(super) fn die_of(signal: i32) -> ! {
+    let _ = low_level::emulate_default_handler(signal);
+    // Only a signal whose default does not end the process gets here.
+    std::process::exit(128 + signal)
 }

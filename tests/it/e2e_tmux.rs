@@ -341,6 +341,114 @@ fn ctrl_c_inside_an_unfinished_sequence_quits_at_once() {
     shell_is_back(&s);
 }
 
+/// A folder of its own for a test's files.
+fn scratch(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("skyroute-e2e-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The process whose parent is `parent`, from /proc.
+fn child_of(parent: u32) -> Option<u32> {
+    std::fs::read_dir("/proc").ok()?.find_map(|e| {
+        let pid: u32 = e.ok()?.file_name().to_str()?.parse().ok()?;
+        let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+        // pid (comm) state ppid ...: comm may hold spaces, so split after ')'.
+        let ppid: u32 = stat
+            .rsplit_once(')')?
+            .1
+            .split_whitespace()
+            .nth(1)?
+            .parse()
+            .ok()?;
+        (ppid == parent).then_some(pid)
+    })
+}
+
+/// Starts case 1 under a shell script that notes the terminal's modes,
+/// plays the flight, sends `signal` to the UI while it animates, and
+/// checks what the terminal got back: the same modes (`stty -g`), the
+/// normal screen, the cursor shown, and the exit of a process the signal
+/// ended (128 + its number, as the shell reports it).
+fn a_signal_while_animating_gives_the_terminal_back(signal: &str, number: i32) {
+    let tag = format!("signal-{}", signal.to_lowercase());
+    let s = shell(&tag);
+    let dir = scratch(&tag);
+    let bin = env!("CARGO_BIN_EXE_skyroute");
+    let script = format!(
+        r#"ulimit -c 0
+echo $$ > "{dir}/pid"
+before=$(stty -g)
+"{bin}"
+rc=$?
+after=$(stty -g)
+if [ "$before" = "$after" ]; then same=same; else same=changed; fi
+echo "left-ui exit=$rc modes-$same $(stty -a | tr ' ;' '\n\n' | grep -Ex -- '-?(icanon|echo|isig)' | tr '\n' ' ')"
+"#,
+        dir = dir.display()
+    );
+    std::fs::write(dir.join("run.sh"), script).unwrap();
+    s.send(&[&format!("cd {} && sh run.sh", dir.display()), "Enter"]);
+    s.wait_for("Amax 45°");
+    s.send(&["Space"]);
+    s.wait_seen("playing");
+    assert_eq!(
+        s.format("#{alternate_on}"),
+        "1",
+        "the UI is on the alternate screen"
+    );
+    let sh: u32 = std::fs::read_to_string(dir.join("pid"))
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
+    let ui = child_of(sh).expect("the UI's process");
+    let killed = Command::new("kill")
+        .args([&format!("-{signal}"), &ui.to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(killed.success());
+    let pane = s.wait_for("left-ui exit=");
+    let line = line_of(&pane, "left-ui").unwrap();
+    let words: Vec<&str> = line.split_whitespace().collect();
+    assert!(
+        words.contains(&"modes-same")
+            && ["icanon", "echo", "isig"].iter().all(|m| words.contains(m)),
+        "the terminal's modes are not those it had: {line}\n{pane}"
+    );
+    assert!(
+        line.contains(&format!("exit={}", 128 + number)),
+        "not the exit of a process the signal ended: {line}"
+    );
+    assert_eq!(
+        s.format("#{alternate_on}"),
+        "0",
+        "the alternate screen is still on:\n{pane}"
+    );
+    assert_eq!(s.format("#{cursor_flag}"), "1", "the cursor is hidden");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn sigterm_while_animating_gives_the_terminal_back() {
+    a_signal_while_animating_gives_the_terminal_back("TERM", 15);
+}
+
+#[test]
+fn sighup_while_animating_gives_the_terminal_back() {
+    a_signal_while_animating_gives_the_terminal_back("HUP", 1);
+}
+
+#[test]
+fn sigint_while_animating_gives_the_terminal_back() {
+    a_signal_while_animating_gives_the_terminal_back("INT", 2);
+}
+
+#[test]
+fn sigquit_while_animating_gives_the_terminal_back() {
+    a_signal_while_animating_gives_the_terminal_back("QUIT", 3);
+}
+
 #[test]
 fn the_flight_starts_from_zero_however_long_the_ui_sat_idle() {
     let s = shell("idle");
