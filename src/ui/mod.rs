@@ -21,6 +21,7 @@ mod widgets;
 
 pub use action::{Action, Dir, Effect};
 pub use effect::save_atomic;
+pub use terminal::{NoTerminal, check_terminal};
 pub use update::update;
 
 use crate::error::Error;
@@ -67,11 +68,13 @@ impl FrameClock {
     }
 }
 
-/// Runs the UI until the user quits. The terminal is restored whatever
-/// happens: on a panic (before it is reported), and on SIGTERM, SIGHUP,
-/// SIGINT or SIGQUIT, after which the process ends as the signal would
-/// have ended it (so this does not return then).
+/// Runs the UI until the user quits. It needs a terminal
+/// ([`check_terminal`]), which is restored whatever happens: on a panic
+/// (before it is reported), and on SIGTERM, SIGHUP, SIGINT or SIGQUIT,
+/// after which the process ends as the signal would have ended it (so this
+/// does not return then).
 pub fn run(app: App, look: Look) -> Result<(), Error> {
+    check_terminal().map_err(|e| Error::Terminal(io::Error::other(e)))?;
     let mut session = Session::open().map_err(Error::Terminal)?;
     let result = event_loop(&mut session, app, look);
     if let Some(signal) = session.close() {

@@ -1,6 +1,8 @@
 //! The terminal while the UI holds it: set up, read, and given back the
 //! same way on every exit.
 //!
+//! - [`check_terminal`] refuses to start unless standard input and output
+//!   are both terminals, before anything is written.
 //! - [`Session::open`] puts the terminal in raw mode on the alternate
 //!   screen, and [`Session::close`] puts it back: the normal screen, the
 //!   cursor shown, the modes it had (`icanon echo isig` for a shell). So
@@ -32,7 +34,8 @@ use rustix::event::{PollFd, PollFlags, Timespec, poll};
 use rustix::io::Errno;
 use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM, SIGWINCH};
 use signal_hook::{flag, low_level};
-use std::io::{self, Read};
+use std::fmt;
+use std::io::{self, IsTerminal, Read};
 use std::os::unix::net::UnixStream;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex, Once, OnceLock};
@@ -40,6 +43,38 @@ use std::time::Instant;
 
 /// The signals that end the UI, the terminal given back first.
 const ENDING_SIGNALS: [i32; 4] = [SIGTERM, SIGHUP, SIGINT, SIGQUIT];
+
+/// Why the UI cannot start: standard input or output is not a terminal
+/// (a pipe, a file, `/dev/null`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NoTerminal {
+    /// Which is not a terminal, as a clause: "standard input is not one".
+    pub why: &'static str,
+}
+
+impl fmt::Display for NoTerminal {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "the terminal UI needs a terminal, and {}; without one, `skyroute plan FILE` \
+             plans a route and `skyroute render FILE` draws a frame of the UI as text",
+            self.why
+        )
+    }
+}
+
+impl std::error::Error for NoTerminal {}
+
+/// Whether the UI can run here: standard input and output both terminals.
+pub fn check_terminal() -> Result<(), NoTerminal> {
+    let why = match (io::stdin().is_terminal(), io::stdout().is_terminal()) {
+        (true, true) => return Ok(()),
+        (false, true) => "standard input is not one",
+        (true, false) => "standard output is not one",
+        (false, false) => "neither standard input nor standard output is one",
+    };
+    Err(NoTerminal { why })
+}
 
 /// What [`Session::next`] found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -450,6 +450,23 @@ fn sigquit_while_animating_gives_the_terminal_back() {
 }
 
 #[test]
+fn without_a_terminal_for_its_output_the_ui_says_so_and_exits_2() {
+    let s = shell("no-tty-out");
+    let dir = scratch("no-tty-out");
+    let bin = env!("CARGO_BIN_EXE_skyroute");
+    s.send(&[
+        &format!("cd {} && {bin} > out; echo ui-exit-$?", dir.display()),
+        "Enter",
+    ]);
+    let pane = s.wait_for("ui-exit-");
+    assert!(pane.contains("ui-exit-2"), "{pane}");
+    assert!(pane.contains("needs a terminal"), "{pane}");
+    let out = std::fs::read(dir.join("out")).unwrap();
+    assert!(out.is_empty(), "it wrote to stdout: {out:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn the_flight_starts_from_zero_however_long_the_ui_sat_idle() {
     let s = shell("idle");
     open_case1(&s);

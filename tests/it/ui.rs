@@ -815,6 +815,28 @@ fn the_inspector_knows_the_start_gate() {
 }
 
 #[test]
+fn without_a_terminal_the_ui_says_so_and_points_to_plan_and_render() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_skyroute"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdin(std::process::Stdio::null())
+        .output()
+        .expect("the binary runs");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("needs a terminal"), "{err}");
+    assert!(
+        err.contains("skyroute plan") && err.contains("skyroute render"),
+        "{err}"
+    );
+    assert!(
+        !out.stdout.contains(&0x1b) && !out.stderr.contains(&0x1b),
+        "escape codes: {:?} {err:?}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    assert!(out.stdout.is_empty());
+}
+
+#[test]
 fn a_tick_carries_the_time_spent_animating_not_the_time_idle() {
     use skyroute::ui::{FRAME, FrameClock, MAX_TICK};
     use std::time::{Duration, Instant};
