@@ -937,6 +937,16 @@ fn unfinished_sequences_end_after_the_escape_timeout_and_swallow_no_key() {
 }
 
 #[test]
+fn the_byte_of_ctrl_c_quits_in_every_mode() {
+    // Raw mode turns isig off: Ctrl-C is the byte 0x03, not SIGINT.
+    let t = std::time::Instant::now();
+    let keys = decode(&mut skyroute::ui::input::Decoder::new(), b"\x03", t);
+    for mode in [Mode::Normal, Mode::Inspect, Mode::Help] {
+        assert_eq!(lookup(mode, keys[0]), Some(Action::Quit), "{mode:?}");
+    }
+}
+
+#[test]
 fn keys_decode_and_sequences_that_are_no_key_are_dropped_whole() {
     use ratatui::crossterm::event::KeyCode;
     use skyroute::ui::input::Decoder;
