@@ -39,8 +39,16 @@ fn main() -> Result<(), skyroute_core::error::Error> {
             s.distance_nmi, s.callsign, s.time_s
         );
     }
-    if flight.weather_conflict {
-        println!("the flown track touched weather in force at the time");
+    println!("status: {}", flight.status().as_str());
+    for c in &flight.conflicts {
+        println!(
+            "conflict: {} with {} from t = {:.1} to {:.1} s, worst {:.2} nmi",
+            c.kind.as_str(),
+            c.with,
+            c.from_s,
+            c.to_s,
+            c.worst_nmi
+        );
     }
     Ok(())
 }

@@ -18,6 +18,9 @@ pub enum Error {
     /// A query that the search cannot hold.
     #[error(transparent)]
     Setup(#[from] SetupError),
+    /// A random scenario that could not be made.
+    #[error(transparent)]
+    Random(#[from] RandomError),
     /// A file that could not be read.
     #[error("{}: cannot read the file: {source}", path.display())]
     Read {
@@ -139,6 +142,32 @@ fn place_line(line: usize) -> String {
     } else {
         String::new()
     }
+}
+
+/// Why [`crate::random::random_scenario`] gave no scenario.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RandomError {
+    /// More areas, weather cells or aircraft than a random scenario may have.
+    #[error("{what}: expected at most {max}, found {count}")]
+    TooMany {
+        /// `restricted`, `weather` or `traffic`.
+        what: &'static str,
+        /// How many were asked for.
+        count: usize,
+        /// The most allowed ([`crate::random::MAX_ITEMS`]).
+        max: usize,
+    },
+    /// The grid's state space is too large for the search: every draw would
+    /// fail the same way, so none is tried.
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    /// No draw had a route.
+    #[error("no draw of {draws} had a route; use fewer obstacles")]
+    NoRoute {
+        /// The draws tried ([`crate::random::MAX_DRAWS`]).
+        draws: u64,
+    },
 }
 
 /// A query the search cannot be set up for.

@@ -70,6 +70,7 @@
 
 #![warn(missing_docs)]
 
+pub mod conflicts;
 pub mod error;
 pub mod heuristic;
 pub mod load;
@@ -85,7 +86,8 @@ pub mod scenario;
 pub mod search;
 pub mod simulation;
 
-pub use error::{Error, FormatError, LoadError, Result, SetupError};
+pub use conflicts::{Conflict, ConflictKind};
+pub use error::{Error, FormatError, LoadError, RandomError, Result, SetupError};
 pub use load::open;
 pub use model::airspace::{Area, AreaKind, CellId, Grid, Motion, Traffic, Weather};
 pub use model::geometry::{Shape, Vec2, v2};
@@ -100,4 +102,4 @@ pub use scenario::{
 pub use search::{
     Expansion, Heuristic, JumpPoints, Outcome, Route, Search, SearchOptions, Stats, Step, Waypoint,
 };
-pub use simulation::{Flight, Replan, Simulator, fly};
+pub use simulation::{Flight, FlightStatus, Replan, Simulator, fly};

@@ -8,6 +8,7 @@
 //! whose gates fall in an obstacle, is discarded and the next one is drawn
 //! from the same seed, so every seed gives a scenario that plans.
 
+use crate::error::{Error, RandomError, SetupError};
 use crate::model::airspace::{Area, AreaKind, Grid, Motion, Traffic, Weather};
 use crate::model::geometry::{Rect, Shape, Vec2, v2};
 use crate::model::moves::Neighborhood;
@@ -54,22 +55,62 @@ impl Default for RandomSpec {
 /// How many draws to try before giving up.
 pub const MAX_DRAWS: u64 = 1000;
 
-/// A random scenario with a route, or `None` if no draw of the first
-/// [`MAX_DRAWS`] has one (only for very crowded specs).
+/// The most static areas, weather cells or aircraft of a random scenario.
+pub const MAX_ITEMS: usize = 10_000;
+
+/// A random scenario with a route.
 ///
-/// A draw that fails validation, or whose state space is too large for the
-/// search ([`SetupError`](crate::search::SetupError)), counts as one
-/// without a route: a grid side above
-/// [`MAX_GRID_SIDE`](crate::scenario::MAX_GRID_SIDE) always gives `None`.
-pub fn random_scenario(spec: &RandomSpec) -> Option<Scenario> {
-    (0..MAX_DRAWS).find_map(|draw| {
+/// Fails when the spec asks for more than [`MAX_ITEMS`] of anything, when
+/// the grid's state space is too large for the search (a grid side above
+/// [`MAX_GRID_SIDE`](crate::scenario::MAX_GRID_SIDE) too), found before any
+/// draw is planned, or when no draw of the first [`MAX_DRAWS`] has a route
+/// (only for very crowded specs). A draw that fails validation counts as
+/// one without a route.
+pub fn random_scenario(spec: &RandomSpec) -> Result<Scenario, RandomError> {
+    for (what, count) in [
+        ("restricted", spec.restricted),
+        ("weather", spec.weather),
+        ("traffic", spec.traffic),
+    ] {
+        if count > MAX_ITEMS {
+            return Err(RandomError::TooMany {
+                what,
+                count,
+                max: MAX_ITEMS,
+            });
+        }
+    }
+    if spec.cols.max(spec.rows) > crate::scenario::MAX_GRID_SIDE {
+        return Err(RandomError::Setup(SetupError::Invalid {
+            field: "grid".into(),
+            message: format!(
+                "expected sides of 1 to {} cells, found {} x {}",
+                crate::scenario::MAX_GRID_SIDE,
+                spec.cols,
+                spec.rows
+            ),
+        }));
+    }
+    for draw in 0..MAX_DRAWS {
         let s = draw_scenario(spec, draw);
         // Round-trip through the file format so that what is printed is
         // exactly what `plan` will read, and the gates are validated.
-        let s = Scenario::from_toml("random", &s.to_toml()).ok()?;
-        let p = plan(&Rules::for_scenario(&s).ok()?, SearchOptions::default()).ok()?;
-        p.found().then_some(s)
-    })
+        let Ok(s) = Scenario::from_toml("random", &s.to_toml()) else {
+            continue;
+        };
+        let Ok(rules) = Rules::for_scenario(&s) else {
+            continue;
+        };
+        match plan(&rules, SearchOptions::default()) {
+            Ok(p) if p.found() => return Ok(s),
+            Ok(_) => {}
+            // The state space depends on the grid, the moves and the time
+            // slots alone: every draw would fail the same way.
+            Err(Error::Setup(e)) => return Err(RandomError::Setup(e)),
+            Err(_) => {}
+        }
+    }
+    Err(RandomError::NoRoute { draws: MAX_DRAWS })
 }
 
 fn draw_scenario(spec: &RandomSpec, draw: u64) -> Scenario {

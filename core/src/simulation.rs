@@ -9,9 +9,10 @@
 //! scenario's gates. If no route exists under the new forecast, it keeps the
 //! route it has and the flight report says so.
 
+use crate::conflicts::{Conflict, InForce, conflicts};
 use crate::error::Error;
 use crate::model::airspace::{CellId, Traffic, Weather};
-use crate::model::geometry::{TOUCH_EPS, Vec2, heading_deg};
+use crate::model::geometry::{Vec2, heading_deg};
 use crate::plan::{Separation, plan_with};
 use crate::rules::{CompiledAirspace, Rules};
 use crate::scenario::{Scenario, Update};
@@ -48,14 +49,58 @@ pub struct Flight {
     /// The closest any aircraft came, measured against the traffic in force
     /// at each moment (the forecast, then each update from its time on).
     pub min_separation: Option<Separation>,
-    /// Whether any flown segment touched weather in force at the time.
-    pub weather_conflict: bool,
+    /// Every rule the flown track broke, measured against the world in
+    /// force at each instant ([`crate::conflicts`]): losses of separation,
+    /// weather and static areas entered. In order of beginning.
+    pub conflicts: Vec<Conflict>,
     /// Whether the initial plan found a route, so that the airplane flies to
     /// the end gate (true even before [`Simulator::advance`] has reached the
     /// arrival); false leaves it at the start gate.
     pub arrived: bool,
+    /// The times of the forecast updates that came at or after the
+    /// arrival (or with no route to fly): not applied.
+    pub late_updates: Vec<f64>,
     /// The length of the track, nmi.
     pub distance_nmi: f64,
+}
+
+/// How a flight ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FlightStatus {
+    /// At the end gate, with no rule broken on the way.
+    Arrived,
+    /// At the end gate, but the track broke a rule ([`Flight::conflicts`]).
+    ArrivedWithConflicts,
+    /// No route at t = 0: the airplane did not leave the start gate.
+    NoRoute,
+}
+
+impl FlightStatus {
+    /// `"arrived"`, `"arrived_with_conflicts"` or `"no_path"`, as the JSON
+    /// report has it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FlightStatus::Arrived => "arrived",
+            FlightStatus::ArrivedWithConflicts => "arrived_with_conflicts",
+            FlightStatus::NoRoute => "no_path",
+        }
+    }
+
+    /// Whether the flight arrived and broke no rule.
+    pub fn is_clean(self) -> bool {
+        self == FlightStatus::Arrived
+    }
+}
+
+impl Flight {
+    /// How the flight ended (or is going, before the arrival).
+    pub fn status(&self) -> FlightStatus {
+        match (self.arrived, self.conflicts.is_empty()) {
+            (false, _) => FlightStatus::NoRoute,
+            (true, true) => FlightStatus::Arrived,
+            (true, false) => FlightStatus::ArrivedWithConflicts,
+        }
+    }
 }
 
 /// The forecast in force from a time on.
@@ -268,15 +313,39 @@ impl Simulator {
             .zip(&self.times)
             .map(|(&c, &t)| (grid.centre(c), t))
             .collect();
-        let (min_separation, weather_conflict) = judge(&track, &self.epochs);
+        let min_separation = closest(&track, &self.epochs);
+        let in_force: Vec<InForce<'_>> = self
+            .epochs
+            .iter()
+            .map(|e| InForce {
+                from_s: e.from_s,
+                weather: &e.weather,
+                traffic: &e.traffic,
+            })
+            .collect();
+        let conflicts = conflicts(
+            &track,
+            &self.scenario.restricted,
+            &in_force,
+            self.scenario.limits.separation_nmi,
+        );
+        let late_updates = if self.now >= self.arrival_s() || !self.found {
+            self.scenario.updates[self.next_update..]
+                .iter()
+                .map(|u| u.at_s)
+                .collect()
+        } else {
+            Vec::new()
+        };
         let distance_nmi = track.windows(2).map(|w| (w[1].0 - w[0].0).norm()).sum();
         Flight {
             cells: self.cells.clone(),
             track,
             replans: self.replans.clone(),
             min_separation,
-            weather_conflict,
+            conflicts,
             arrived: self.found,
+            late_updates,
             distance_nmi,
         }
     }
@@ -290,10 +359,10 @@ pub fn fly(s: &Scenario, options: SearchOptions) -> Result<Flight, Error> {
     Ok(sim.flight())
 }
 
-/// Measures a flown track against the forecast in force at each moment.
-fn judge(track: &[(Vec2, f64)], epochs: &[Epoch]) -> (Option<Separation>, bool) {
+/// The closest approach of the traffic in force at each moment to a flown
+/// track.
+fn closest(track: &[(Vec2, f64)], epochs: &[Epoch]) -> Option<Separation> {
     let mut best: Option<Separation> = None;
-    let mut conflict = false;
     for w in track.windows(2) {
         let ((a, ta), (b, tb)) = (w[0], w[1]);
         let at = |t: f64| a + (b - a) * ((t - ta) / (tb - ta));
@@ -316,11 +385,7 @@ fn judge(track: &[(Vec2, f64)], epochs: &[Epoch]) -> (Option<Separation>, bool) 
                     });
                 }
             }
-            conflict |= e
-                .weather
-                .iter()
-                .any(|x| x.clearance(pa, lo, pb, hi) <= TOUCH_EPS);
         }
     }
-    (best, conflict)
+    best
 }

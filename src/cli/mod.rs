@@ -8,6 +8,7 @@ pub mod report;
 
 use crate::error::Error;
 use clap::{Parser, Subcommand, ValueEnum};
+use skyroute_core::RandomError;
 use skyroute_core::plan::plan;
 use skyroute_core::random::{RandomSpec, random_scenario};
 use skyroute_core::relax::{RelaxOptions, relaxations};
@@ -246,16 +247,22 @@ fn apply_overrides(
     Ok(())
 }
 
+/// The largest frame `render` draws: columns and rows.
+pub const MAX_RENDER_SIZE: (u16, u16) = (2000, 1000);
+
 fn parse_size(s: &str) -> Result<(u16, u16), String> {
-    let (w, h) = s
-        .split_once(['x', 'X'])
-        .ok_or_else(|| format!("--size: expected COLUMNSxROWS such as 80x24, found `{s}`"))?;
-    let n = |x: &str| {
-        x.trim()
-            .parse::<u16>()
-            .map_err(|_| format!("--size: expected COLUMNSxROWS such as 80x24, found `{s}`"))
+    let (max_w, max_h) = MAX_RENDER_SIZE;
+    let expected = || {
+        format!(
+            "--size: expected COLUMNSxROWS such as 80x24, 1 to {max_w} by 1 to {max_h}, found `{s}`"
+        )
     };
-    Ok((n(w)?, n(h)?))
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(expected)?;
+    let n = |x: &str, max: u16| match x.trim().parse::<u16>() {
+        Ok(v) if (1..=max).contains(&v) => Ok(v),
+        _ => Err(expected()),
+    };
+    Ok((n(w, max_w)?, n(h, max_h)?))
 }
 
 /// The scenario the TUI opens, loaded before the terminal is touched.
@@ -267,7 +274,7 @@ fn tui_scenario(args: &TuiArgs) -> Result<(Scenario, Option<PathBuf>), ExitCode>
         };
         return random_scenario(&spec)
             .map(|s| (s, None))
-            .ok_or_else(|| usage_error(format!("no random scenario for seed {seed}")));
+            .map_err(|e| usage_error(format!("random seed {seed}: {e}")));
     }
     match &args.file {
         Some(f) => load(f).map(|s| (s, Some(f.clone()))),
@@ -450,10 +457,11 @@ pub fn run(cli: Cli) -> ExitCode {
                     serde_json::to_string_pretty(&report::flight_json(&f, &s.name)).expect("json")
                 ),
             }
-            if f.arrived {
+            // 4: the flight broke a rule or could not arrive.
+            if f.status().is_clean() {
                 ExitCode::SUCCESS
             } else {
-                ExitCode::from(3)
+                ExitCode::from(4)
             }
         }
         Command::Random {
@@ -481,17 +489,15 @@ pub fn run(cli: Cli) -> ExitCode {
                 traffic,
             };
             match random_scenario(&spec) {
-                Some(s) => {
+                Ok(s) => {
                     print!("{}", s.to_toml());
                     ExitCode::SUCCESS
                 }
-                None => {
-                    eprintln!(
-                        "skyroute: no draw of {} for seed {seed} had a route; use fewer obstacles",
-                        skyroute_core::random::MAX_DRAWS
-                    );
+                Err(e @ RandomError::NoRoute { .. }) => {
+                    eprintln!("skyroute: seed {seed}: {e}");
                     ExitCode::from(3)
                 }
+                Err(e) => usage_error(format!("random: {e}")),
             }
         }
     }

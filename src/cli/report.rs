@@ -2,10 +2,11 @@
 //! GeoJSON for scripts.
 
 use serde_json::{Value, json};
+use skyroute_core::ConflictKind;
 use skyroute_core::plan::{Plan, Separation};
 use skyroute_core::relax::Relaxations;
 use skyroute_core::rules::{Rule, Rules};
-use skyroute_core::simulation::Flight;
+use skyroute_core::simulation::{Flight, FlightStatus};
 use std::fmt::Write;
 
 fn round(x: f64, places: i32) -> f64 {
@@ -247,7 +248,16 @@ pub fn plan_text(rules: &Rules, plan: &Plan, relax: Option<&Relaxations>, name: 
 pub fn flight_json(f: &Flight, name: &str) -> Value {
     json!({
         "scenario": name,
-        "status": if f.arrived { "arrived" } else { "no_path" },
+        "status": f.status().as_str(),
+        "conflicts": f.conflicts.iter().map(|c| json!({
+            "kind": c.kind.as_str(),
+            "with": c.with,
+            "from_s": round(c.from_s, 3),
+            "to_s": round(c.to_s, 3),
+            "worst_nmi": round(c.worst_nmi, 3),
+            "at_s": round(c.at_s, 3),
+        })).collect::<Vec<_>>(),
+        "late_updates_s": f.late_updates,
         "track": f.track.iter().map(|w| json!({"x_nmi": w.0.x, "y_nmi": w.0.y, "t_s": round(w.1, 3)})).collect::<Vec<_>>(),
         "replans": f.replans.iter().map(|r| json!({
             "at_s": r.at_s,
@@ -282,18 +292,48 @@ pub fn flight_text(f: &Flight, name: &str) -> String {
             }
         );
     }
+    for &at in &f.late_updates {
+        let _ = writeln!(
+            s,
+            "t = {at:7.1} s  forecast update after the {}: not applied",
+            if f.arrived { "arrival" } else { "flight ended" }
+        );
+    }
     let _ = writeln!(
         s,
         "flight:   {}, {:.2} nmi, {:.1} s",
-        if f.arrived {
-            "arrived"
-        } else {
-            "stopped: no route"
+        match f.status() {
+            FlightStatus::Arrived => "arrived",
+            FlightStatus::ArrivedWithConflicts => "arrived with conflicts",
+            FlightStatus::NoRoute => "stopped: no route",
         },
         f.distance_nmi,
         f.track.last().map_or(0.0, |w| w.1)
     );
     closest_line(&mut s, f.min_separation.as_ref());
+    if f.conflicts.is_empty() {
+        let _ = writeln!(s, "conflicts: none");
+    } else {
+        let _ = writeln!(
+            s,
+            "conflicts: {} (every rule the track broke)",
+            f.conflicts.len()
+        );
+        for c in &f.conflicts {
+            let what = match c.kind {
+                ConflictKind::Separation => format!(
+                    "loss of separation with {}: closest {:.2} nmi at t = {:.1} s",
+                    c.with, c.worst_nmi, c.at_s
+                ),
+                ConflictKind::Weather => format!(
+                    "in weather {} (with its margin): closest {:.2} nmi to it at t = {:.1} s",
+                    c.with, c.worst_nmi, c.at_s
+                ),
+                ConflictKind::Area => format!("in area {}", c.with),
+            };
+            let _ = writeln!(s, "  t = {:7.1} to {:7.1} s  {what}", c.from_s, c.to_s);
+        }
+    }
     track_lines(&mut s, "track", f.track.iter().copied());
     s
 }

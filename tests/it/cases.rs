@@ -161,7 +161,8 @@ fn fly_replans_on_the_update_and_keeps_separation() {
     // track is not, and touches no weather in force.
     let initial = plan_of(&s);
     assert_ne!(initial.into_route().unwrap().cells, f.cells);
-    assert!(!f.weather_conflict);
+    assert!(f.conflicts.is_empty(), "{:?}", f.conflicts);
+    assert_eq!(f.status(), skyroute_core::FlightStatus::Arrived);
     let sep = f
         .min_separation
         .as_ref()

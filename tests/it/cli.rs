@@ -323,3 +323,29 @@ fn plan_delay_starts_the_flight_later_and_bad_values_exit_2() {
         assert!(err.contains(args[0]) && err.contains("expected"), "{err}");
     }
 }
+
+#[test]
+fn sizes_and_counts_beyond_their_limits_exit_2_at_once() {
+    for args in [
+        &["render", "scenarios/case1.toml", "--size", "65535x65535"][..],
+        &["render", "scenarios/case1.toml", "--size", "0x24"],
+        &[
+            "random",
+            "--seed",
+            "1",
+            "--restricted",
+            "18446744073709551615",
+        ],
+        &["random", "--seed", "1", "--traffic", "10001"],
+        // The state space is too large: said before any draw is planned.
+        &["random", "--seed", "1", "--cols", "2048", "--rows", "2048"],
+    ] {
+        let out = skyroute(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("expected") || err.contains("more than"),
+            "{args:?}: {err}"
+        );
+    }
+}

@@ -90,11 +90,8 @@ fn a_map_with_no_free_cell_or_a_nul_cell_under_a_gate_is_refused() {
     let out = run(&["plan", "walls.map"], dir.path());
     let err = stderr(&out);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("walls.map") && err.contains("aircraft.start"),
-        "{err}"
-    );
-    assert!(err.contains("outside every area"), "{err}");
+    assert!(err.contains("walls.map:"), "{err}");
+    assert!(err.contains("expected at least one free cell"), "{err}");
     // A NUL byte where the query starts.
     let text = b"type octile\nheight 2\nwidth 3\nmap\n\0..\n...\n";
     std::fs::write(dir.path().join("nul.map"), text).unwrap();

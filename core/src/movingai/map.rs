@@ -233,7 +233,13 @@ pub fn parse_map(file: &str, text: &str) -> Result<Scenario, Error> {
             );
         }
     }
-    let (fc, fr) = first_free.unwrap_or((0, 0));
+    let Some((fc, fr)) = first_free else {
+        return err(
+            file,
+            map_line + 1,
+            "expected at least one free cell ('.' or 'G') for the gates, found none",
+        );
+    };
     let gate = v2(fc as f64 + 0.5, fr as f64 + 0.5);
     let mut restricted = Vec::new();
     if !blocked.is_empty() {

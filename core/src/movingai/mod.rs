@@ -54,9 +54,35 @@ fn err<T, E: From<FormatError>>(
         file: file.to_string(),
         line,
         field: None,
-        message: message.into(),
+        message: printable(&message.into()),
     }
     .into())
+}
+
+/// The most characters of a message: the input it quotes is cut.
+const MAX_MESSAGE_CHARS: usize = 300;
+
+/// A message that shows what it quotes: control and invisible characters
+/// (a byte-order mark, zero-width and direction marks) written as escapes,
+/// and cut after [`MAX_MESSAGE_CHARS`] characters.
+fn printable(message: &str) -> String {
+    let invisible = |c: char| {
+        c.is_control()
+            || matches!(c, '\u{feff}' | '\u{200b}'..='\u{200f}' | '\u{2028}'..='\u{202e}' | '\u{2060}'..='\u{2064}')
+    };
+    let mut out = String::new();
+    for (i, c) in message.chars().enumerate() {
+        if i == MAX_MESSAGE_CHARS {
+            out.push_str("...");
+            break;
+        }
+        if invisible(c) {
+            out.extend(c.escape_unicode());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// A file's name (for errors) and its text.
@@ -73,10 +99,42 @@ fn read_text(path: &Path) -> Result<(String, String), Error> {
     }
 }
 
-/// The lines of a text, 1-based, without their line ends.
+/// The lines of a text, 1-based, without their line ends (nor a
+/// byte-order mark at the start, which a TOML scenario may have too).
 fn lines(text: &str) -> impl Iterator<Item = (usize, &str)> {
-    text.lines()
+    text.strip_prefix('\u{feff}')
+        .unwrap_or(text)
+        .lines()
         .map(|l| l.strip_suffix('\r').unwrap_or(l))
         .enumerate()
         .map(|(i, l)| (i + 1, l))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_byte_order_mark_is_read_past_as_in_toml() {
+        let text = "\u{feff}type octile\nheight 1\nwidth 2\nmap\n..\n";
+        let s = parse_map("bom.map", text).expect("a map with a byte-order mark");
+        assert_eq!((s.grid.cols, s.grid.rows), (2, 1));
+        let scen = "\u{feff}version 1\n0\tbom.map\t2\t1\t0\t0\t1\t0\t1\n";
+        assert_eq!(parse_scen("bom.map.scen", scen).expect("a scen").len(), 1);
+    }
+
+    #[test]
+    fn messages_show_invisible_characters_and_cut_long_quotes() {
+        let e = parse_map("x.map", "type\u{200b} octile\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("\\u{200b}") && !e.contains('\u{200b}'), "{e}");
+        let nul_line = format!(
+            "type octile\nheight 1\nwidth 2\nmap\n{}\n",
+            "\0".repeat(1 << 20)
+        );
+        let e = parse_map("nul.map", &nul_line).unwrap_err().to_string();
+        assert!(e.len() < 4 * MAX_MESSAGE_CHARS, "{} bytes", e.len());
+        assert!(!e.contains('\0'), "{e:?}");
+    }
 }

@@ -157,7 +157,7 @@ mod tests {
                 weather: 4,
                 traffic: 20,
             };
-            let Some(s) = random_scenario(&spec) else {
+            let Ok(s) = random_scenario(&spec) else {
                 continue;
             };
             let mut rules = Rules::for_scenario(&s).unwrap();

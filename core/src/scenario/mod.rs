@@ -174,10 +174,12 @@ impl Scenario {
     }
 
     /// Checks every value as a file's validation does (the scenario written
-    /// as a file and read back), for a scenario changed in code since it
-    /// was built; [`crate::rules::CompiledAirspace::compile`] calls it.
+    /// as a file and read back), but for the gates' clearance of areas and
+    /// weather, for a scenario changed in code since it was built (or the
+    /// world in force in flight); [`crate::rules::CompiledAirspace::compile`]
+    /// calls it.
     pub(crate) fn check_all(&self) -> Result<(), SetupError> {
-        Scenario::from_file(FileScenario::from(self))
+        Scenario::values_from_file(FileScenario::from(self))
             .map(|_| ())
             .map_err(setup_error)
     }

@@ -359,6 +359,15 @@ pub(super) fn traffic(
 
 impl Scenario {
     pub(super) fn from_file(f: FileScenario) -> Result<Scenario, Invalid> {
+        let s = Scenario::values_from_file(f)?;
+        s.gates_clear()?;
+        Ok(s)
+    }
+
+    /// [`Scenario::from_file`] but for the gates' clearance of areas and
+    /// weather: every value checked, as code that changed a scenario relies
+    /// on (the world in force in flight may have weather over a gate).
+    pub(super) fn values_from_file(f: FileScenario) -> Result<Scenario, Invalid> {
         let root = At::default();
         // Grid.
         let grid = Grid {
@@ -402,7 +411,6 @@ impl Scenario {
             speed_kt: f.aircraft.speed_kt,
             initial_heading_deg: f.aircraft.initial_heading_deg,
         };
-        let (start, goal) = (aircraft.start, aircraft.goal);
         let limits = Limits {
             amax_deg: f.limits.amax_deg,
             dmax_nmi: f.limits.dmax_nmi,
@@ -503,11 +511,18 @@ impl Scenario {
             traffic: traffic_list,
             updates,
         };
-        // Gates in obstacles: the route starts and ends at the gates' cell
-        // centres, so those are what must be clear.
+        Ok(scenario)
+    }
+
+    /// Whether the gates' cell centres are clear of every area, and of the
+    /// weather at t = 0: the route starts and ends there.
+    fn gates_clear(&self) -> Result<(), Invalid> {
+        let (grid, scenario) = (self.grid, self);
+        let (start, goal) = (self.aircraft.start, self.aircraft.goal);
+        let root = At::default();
         let a = root.key("aircraft");
         for (k, p) in [("start", start), ("goal", goal)] {
-            let centre = grid.centre(grid.cell_at(p).expect("checked above"));
+            let centre = grid.centre(grid.cell_at(p).expect("values_from_file checked the gates"));
             if let Some(area) = scenario.area_at(centre) {
                 return a.key(k).err(format!(
                     "expected a gate outside every area, found its cell centre [{}, {}] in {} area `{}`",
@@ -524,6 +539,6 @@ impl Scenario {
                 ));
             }
         }
-        Ok(scenario)
+        Ok(())
     }
 }

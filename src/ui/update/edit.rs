@@ -37,13 +37,13 @@ pub(super) fn random(app: &mut App) {
         ..RandomSpec::default()
     };
     match random_scenario(&spec) {
-        Some(s) => {
+        Ok(s) => {
             app.source = None;
             app.ghost = None;
             let why = format!("random seed {}", app.seed);
             load_scenario(app, s, &why);
         }
-        None => app.message = Some(format!("seed {} gave no scenario", app.seed)),
+        Err(e) => app.message = Some(format!("seed {}: {e}", app.seed)),
     }
 }
 

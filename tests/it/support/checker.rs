@@ -538,50 +538,9 @@ impl Checker {
     }
 
     /// The closest another aircraft comes to the plane flying from `a` at
-    /// `ta` to `b` at `tb`, over the times it exists; `None` if it never
-    /// does in `[ta, tb]`.
+    /// `ta` to `b` at `tb` ([`traffic_min_dist`]).
     pub fn traffic_min_dist(&self, x: &Traffic, a: P, ta: f64, b: P, tb: f64) -> Option<f64> {
-        let vp = if tb > ta {
-            (b - a) * (1.0 / (tb - ta))
-        } else {
-            p(0.0, 0.0)
-        };
-        let plane = |t: f64| a + vp * (t - ta);
-        match &x.motion {
-            Motion::Linear {
-                position,
-                velocity_kt,
-                epoch_s,
-            } => {
-                let v = P::from(*velocity_kt) * (1.0 / 3600.0);
-                let other = P::from(*position) + v * (ta - epoch_s);
-                Some(min_dist_linear(a - other, vp - v, tb - ta))
-            }
-            Motion::Track(pts) => {
-                let mut best: Option<f64> = None;
-                let mut take = |d: f64| best = Some(best.map_or(d, |b: f64| b.min(d)));
-                if pts.len() == 1 {
-                    // It exists at one instant only.
-                    let (q, t) = pts[0];
-                    if t >= ta && t <= tb {
-                        take(norm(plane(t) - q.into()));
-                    }
-                }
-                for w in pts.windows(2) {
-                    let (q0, t0) = (P::from(w[0].0), w[0].1);
-                    let (q1, t1) = (P::from(w[1].0), w[1].1);
-                    let lo = ta.max(t0);
-                    let hi = tb.min(t1);
-                    if lo > hi {
-                        continue;
-                    }
-                    let v = (q1 - q0) * (1.0 / (t1 - t0));
-                    let other = q0 + v * (lo - t0);
-                    take(min_dist_linear(plane(lo) - other, vp - v, hi - lo));
-                }
-                best
-            }
-        }
+        traffic_min_dist(x, a, ta, b, tb)
     }
 
     /// Checks a whole route given by its cells, flown from t = 0.
@@ -673,5 +632,52 @@ impl Checker {
             incoming = Some(d);
         }
         out
+    }
+}
+
+/// The closest another aircraft comes to the plane flying from `a` at
+/// `ta` to `b` at `tb`, over the times it exists; `None` if it never
+/// does in `[ta, tb]`.
+pub fn traffic_min_dist(x: &Traffic, a: P, ta: f64, b: P, tb: f64) -> Option<f64> {
+    let vp = if tb > ta {
+        (b - a) * (1.0 / (tb - ta))
+    } else {
+        p(0.0, 0.0)
+    };
+    let plane = |t: f64| a + vp * (t - ta);
+    match &x.motion {
+        Motion::Linear {
+            position,
+            velocity_kt,
+            epoch_s,
+        } => {
+            let v = P::from(*velocity_kt) * (1.0 / 3600.0);
+            let other = P::from(*position) + v * (ta - epoch_s);
+            Some(min_dist_linear(a - other, vp - v, tb - ta))
+        }
+        Motion::Track(pts) => {
+            let mut best: Option<f64> = None;
+            let mut take = |d: f64| best = Some(best.map_or(d, |b: f64| b.min(d)));
+            if pts.len() == 1 {
+                // It exists at one instant only.
+                let (q, t) = pts[0];
+                if t >= ta && t <= tb {
+                    take(norm(plane(t) - q.into()));
+                }
+            }
+            for w in pts.windows(2) {
+                let (q0, t0) = (P::from(w[0].0), w[0].1);
+                let (q1, t1) = (P::from(w[1].0), w[1].1);
+                let lo = ta.max(t0);
+                let hi = tb.min(t1);
+                if lo > hi {
+                    continue;
+                }
+                let v = (q1 - q0) * (1.0 / (t1 - t0));
+                let other = q0 + v * (lo - t0);
+                take(min_dist_linear(plane(lo) - other, vp - v, hi - lo));
+            }
+            best
+        }
     }
 }
