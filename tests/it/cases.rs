@@ -190,3 +190,41 @@ fn every_shipped_scenario_loads() {
     }
     assert!(n >= 7);
 }
+
+/// No other aircraft of a shipped scenario flies through a prohibited area
+/// (in its first hour): as a controller would have it.
+#[test]
+fn no_shipped_traffic_flies_through_a_prohibited_area() {
+    use skyroute_core::model::airspace::AreaKind;
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    for e in std::fs::read_dir(dir).unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
+        let s = Scenario::load(&path).unwrap();
+        let mut lists = vec![s.traffic.clone()];
+        lists.extend(s.updates.iter().filter_map(|u| u.traffic.clone()));
+        for x in lists.iter().flatten() {
+            // Sampled each second: the aircraft moves under 0.2 nmi a step.
+            for t in 0..3600 {
+                let Some(p) = x.position_at(t as f64) else {
+                    continue;
+                };
+                for a in s
+                    .restricted
+                    .iter()
+                    .filter(|a| a.kind == AreaKind::Prohibited)
+                {
+                    assert!(
+                        a.shape.point_distance(p) > 0.0,
+                        "{}: {} is in {} at t = {t} s",
+                        path.display(),
+                        x.callsign,
+                        a.name
+                    );
+                }
+            }
+        }
+    }
+}

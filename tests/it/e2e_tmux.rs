@@ -152,9 +152,12 @@ fn a_person_opens_changes_amax_and_quits() {
     }
     let map_before = map_of(&first);
     assert!(map_before.contains('●') && !map_before.contains('╌'));
-    // Amax -5: a new value, a replan, a new route.
+    // Amax -5 twice: a new value, a replan, a new route (at 40 degrees
+    // the route changes too little to show at this size).
     s.send(&["a"]);
-    let after = s.wait_for("Amax 40°");
+    s.wait_for("Amax 40°");
+    s.send(&["a"]);
+    let after = s.wait_for("Amax 35°");
     assert!(
         after.contains("Amax -5: cost"),
         "the replan is logged:\n{after}"
