@@ -113,7 +113,7 @@ pub struct App {
     pub(in crate::ui) cursor: (u32, u32),
     pub(in crate::ui) view: View,
     /// The event log, newest last.
-    pub(in crate::ui) events: Vec<String>,
+    pub(in crate::ui) events: Vec<Event>,
     /// A message for the status line (errors, saves).
     pub(in crate::ui) message: Option<String>,
     /// Dmax to restore when the limit is switched back on.
@@ -125,6 +125,24 @@ pub struct App {
     /// The terminal size of the last frame (the event loop sets it; 80 x 24
     /// until then), so that zooming and panning work from what is shown.
     pub(in crate::ui) viewport: (u16, u16),
+}
+
+/// What an event of the log is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EventKind {
+    /// A plan, a replan, a save.
+    Info,
+    /// A rule the flight broke: drawn as an alarm.
+    Conflict,
+}
+
+/// One line of the event log.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Event {
+    /// What it is.
+    pub kind: EventKind,
+    /// What it says.
+    pub text: String,
 }
 
 /// How long a replan without a route may search for changes that would
@@ -268,7 +286,15 @@ impl App {
     }
 
     pub(in crate::ui) fn log(&mut self, s: String) {
-        self.events.push(s);
+        self.log_event(Event {
+            kind: EventKind::Info,
+            text: s,
+        });
+    }
+
+    /// Adds an event of a kind to the log.
+    pub(in crate::ui) fn log_event(&mut self, e: Event) {
+        self.events.push(e);
         if self.events.len() > 200 {
             self.events.remove(0);
         }
@@ -413,7 +439,7 @@ impl App {
     }
 
     /// The event log, newest last.
-    pub fn events(&self) -> &[String] {
+    pub fn events(&self) -> &[Event] {
         &self.events
     }
 

@@ -513,7 +513,7 @@ fn playback_moves_on_ticks_and_replans_at_the_update() {
     assert!(
         a.events()
             .iter()
-            .any(|e| e.contains("forecast update at 120 s")),
+            .any(|e| e.text.contains("forecast update at 120 s")),
         "{:?}",
         a.events()
     );
@@ -1046,5 +1046,46 @@ proptest::proptest! {
         proptest::prop_assert!(!d.is_pending() && d.deadline().is_none());
         let keys = decode(&mut d, b"q", t + ESCAPE_TIMEOUT);
         proptest::prop_assert_eq!(keys, vec![Key { code: KeyCode::Char('q'), ctrl: false }]);
+    }
+}
+
+#[test]
+fn playback_logs_each_conflict_in_red_when_it_begins() {
+    use skyroute::ui::app::EventKind;
+    let mut a = app("head_on.toml");
+    update(&mut a, Action::TogglePlay);
+    // 25 s at x8: t = 200, before the loss of separation (242 s).
+    update(&mut a, Action::Tick(std::time::Duration::from_secs(25)));
+    assert!(
+        a.events().iter().all(|e| e.kind != EventKind::Conflict),
+        "{:?}",
+        a.events()
+    );
+    // 10 s more: t = 280, in it.
+    update(&mut a, Action::Tick(std::time::Duration::from_secs(10)));
+    let conflicts: Vec<_> = a
+        .events()
+        .iter()
+        .filter(|e| e.kind == EventKind::Conflict)
+        .collect();
+    assert_eq!(conflicts.len(), 1, "{:?}", a.events());
+    assert!(
+        conflicts[0].text.contains("separation HEAD1"),
+        "{:?}",
+        conflicts[0]
+    );
+    // Drawn in the alarm colour, in the log and in the flight's block.
+    let t = terminal(&a, UNICODE, 120, 40);
+    let buf = t.backend().buffer();
+    let text = buffer_text(buf);
+    let red = Color::Rgb(RESTRICTED_RGB.0, RESTRICTED_RGB.1, RESTRICTED_RGB.2);
+    for needle in ["conflict: separation HEAD1", "conflicts 1, 0 ahead"] {
+        let (row, line) = text
+            .lines()
+            .enumerate()
+            .find(|(_, l)| l.contains(needle))
+            .unwrap_or_else(|| panic!("no `{needle}` in\n{text}"));
+        let col = line[..line.find(needle).unwrap()].chars().count() as u16;
+        assert_eq!(buf[(col, row as u16)].fg, red, "{needle}");
     }
 }

@@ -2,7 +2,7 @@
 //! rewinding, and the clock's tick. The simulator replans in flight at each
 //! forecast update; the replans go to the event log.
 
-use crate::ui::app::{App, Playback};
+use crate::ui::app::{App, Event, EventKind, Playback};
 use skyroute_core::search::SearchOptions;
 use skyroute_core::simulation::Simulator;
 use std::time::Duration;
@@ -88,6 +88,7 @@ fn fly_to(app: &mut App, t: f64) {
         return;
     };
     let before_route = p.sim.route().0.to_vec();
+    let before_now = p.sim.now();
     let logs: Vec<String> = match p.sim.advance(t) {
         Ok(replans) => replans
             .iter()
@@ -109,7 +110,34 @@ fn fly_to(app: &mut App, t: f64) {
         // The route flown before the update is the ghost now.
         p.ghost = Some(before_route);
     }
+    // The conflicts that began since the last tick, on the track as it
+    // now stands (an update may have changed what lies ahead).
+    let begun: Vec<Event> = p
+        .sim
+        .flight()
+        .conflicts
+        .iter()
+        .filter(|c| {
+            let now = p.sim.now();
+            (c.from_s > before_now || (before_now == 0.0 && c.from_s == 0.0 && now > 0.0))
+                && c.from_s <= now
+        })
+        .map(|c| Event {
+            kind: EventKind::Conflict,
+            text: format!(
+                "t={:.0}s conflict: {} {} (worst {:.2} nmi at {:.0} s)",
+                c.from_s,
+                c.kind.as_str(),
+                c.with,
+                c.worst_nmi,
+                c.at_s
+            ),
+        })
+        .collect();
     for l in logs {
         app.log(l);
+    }
+    for e in begun {
+        app.log_event(e);
     }
 }

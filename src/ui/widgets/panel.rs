@@ -6,7 +6,7 @@ use super::inspector::inspector_lines;
 use super::legend::legend_lines;
 use super::plan::plan_lines;
 use super::{frame_block, head, mmss, text};
-use crate::ui::app::{App, Mode, Playback};
+use crate::ui::app::{App, EventKind, Mode, Playback};
 use crate::ui::layout::Scale;
 use crate::ui::theme::{Look, dim, strong, warn};
 use ratatui::buffer::Buffer;
@@ -49,7 +49,7 @@ impl Widget for Panel<'_> {
             inspector_lines(app, &mut lines);
         }
         if let Some(p) = app.playback.as_ref() {
-            flight_lines(p, &mut lines);
+            flight_lines(p, look, &mut lines);
         }
         // Events.
         if !app.events.is_empty() {
@@ -58,7 +58,11 @@ impl Widget for Panel<'_> {
                 .saturating_sub(lines.len() + 5)
                 .clamp(1, 6);
             for e in app.events.iter().rev().take(room).rev() {
-                lines.push(Line::from(Span::styled(format!("  {e}"), dim(look.color))));
+                let style = match e.kind {
+                    EventKind::Info => dim(look.color),
+                    EventKind::Conflict => warn(look.color),
+                };
+                lines.push(Line::from(Span::styled(format!("  {}", e.text), style)));
             }
         }
         if let Some(m) = &app.message {
@@ -127,7 +131,7 @@ fn search_lines(app: &App, lines: &mut Vec<Line<'_>>) {
 }
 
 /// The flight: its clock, its speed, and the separation now and at least.
-fn flight_lines(p: &Playback, lines: &mut Vec<Line<'_>>) {
+fn flight_lines(p: &Playback, look: Look, lines: &mut Vec<Line<'_>>) {
     let now = p.sim.now();
     let (pos, _) = p.sim.position_at(now);
     let (_, traffic) = p.sim.forecast();
@@ -146,6 +150,29 @@ fn flight_lines(p: &Playback, lines: &mut Vec<Line<'_>>) {
             if p.playing { "playing" } else { "paused" }
         )),
     ]));
+    // The route being flown: after an in-flight replan, not the t = 0 plan
+    // of the route block above.
+    let last = p.sim.replans().last().filter(|r| r.at_s > 0.0 && r.found);
+    lines.push(Line::from(vec![
+        head(""),
+        Span::raw(format!(
+            "flying {:.1} nmi to {}{}",
+            f.distance_nmi,
+            mmss(p.sim.arrival_s()),
+            last.map_or(String::new(), |r| format!(", replan {}", mmss(r.from_s)))
+        )),
+    ]));
+    let begun = f.conflicts.iter().filter(|c| c.from_s <= now).count();
+    let ahead = f.conflicts.len() - begun;
+    if !f.conflicts.is_empty() {
+        lines.push(Line::from(vec![
+            head(""),
+            Span::styled(
+                format!("conflicts {begun}, {ahead} ahead on this route"),
+                warn(look.color),
+            ),
+        ]));
+    }
     lines.push(Line::from(vec![
         head(""),
         Span::raw(format!(
