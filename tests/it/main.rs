@@ -27,6 +27,7 @@ mod cli;
 mod e2e_tmux;
 #[cfg(unix)] // FIFOs, modes and symlinks.
 mod files;
+mod fuzz;
 mod jump;
 mod layout;
 mod map_gates;

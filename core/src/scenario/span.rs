@@ -11,7 +11,7 @@ use crate::error::LoadError;
 pub(super) fn serde_error(file: &str, text: &str, e: &toml::de::Error) -> LoadError {
     let span = e.span().unwrap_or(0..0);
     let (line, column) = line_col(text, span.start);
-    let doc = text.parse::<toml_edit::Document<String>>().ok();
+    let doc = document(text);
     let mut path = doc.as_ref().and_then(|d| path_at(d.as_table(), span.start));
     let mut message = one_line(e.message());
     if let Some(key) = e
@@ -65,9 +65,7 @@ pub(super) fn duplicate_key_path(text: &str, key_span: std::ops::Range<usize>) -
     let mut path = if header {
         Vec::new()
     } else {
-        let before = text[..line_start]
-            .parse::<toml_edit::Document<String>>()
-            .ok()?;
+        let before = document(&text[..line_start])?;
         path_at(before.as_table(), line_start).unwrap_or_default()
     };
     if written.contains(['"', '\'']) {
@@ -78,11 +76,21 @@ pub(super) fn duplicate_key_path(text: &str, key_span: std::ops::Range<usize>) -
     Some(path)
 }
 
+/// The parsed document of a text, if it is TOML. toml_edit (0.25.21)
+/// panics on some text that is not ("setting a key should set a prefix":
+/// `a = {x,x,...}` with 162 keys and no `=`, then `[` at the end), so it
+/// is given only text that the toml crate reads as TOML: on any other, it
+/// gave an error (or that panic) anyway.
+fn document(text: &str) -> Option<toml_edit::Document<String>> {
+    toml::from_str::<toml::Table>(text).ok()?;
+    text.parse().ok()
+}
+
 /// The error of the validation pass, placed at the field's value (at the
 /// character, inside a map layer), or at the nearest enclosing key that is
 /// written.
 pub(super) fn invalid_error(file: &str, text: &str, inv: Invalid) -> LoadError {
-    let doc = text.parse::<toml_edit::Document<String>>().ok();
+    let doc = document(text);
     let offset = doc.as_ref().map_or(0, |d| {
         let (key, node) = span_of(d.as_table(), &inv.path);
         let value = node.and_then(|n| n.span());

@@ -1,0 +1,95 @@
+//! What fuzzing the loaders found, each as the smallest input that
+//! showed it, checked as every fuzzed input is: nothing panics, and an
+//! error has a message with no control character, names the file it is
+//! about, and when it claims a line (and a column) they are within that
+//! file's text.
+
+use proptest::test_runner::TestCaseError;
+use skyroute_core::{Error, Scenario};
+
+type TestCaseResult = Result<(), TestCaseError>;
+
+fn fail(message: impl Into<String>) -> TestCaseError {
+    TestCaseError::fail(message.into())
+}
+
+/// The text of bytes for the loaders that take text: invalid UTF-8
+/// replaced.
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// That an error of a loader says what the module docs ask: a message with
+/// no control character, the name of a file it read (`texts`: each file's
+/// name and bytes), and a line (and column) within that file.
+fn error_holds(e: &Error, texts: &[(&str, &[u8])]) -> TestCaseResult {
+    let shown = e.to_string();
+    let (file, line, column, field, message) = match e {
+        Error::Scenario(le) => (&le.file, le.line, Some(le.column), &le.field, &le.message),
+        Error::MovingAi(fe) => (&fe.file, fe.line, None, &fe.field, &fe.message),
+        other => return Err(fail(format!("an error of another kind: {other:?}"))),
+    };
+    if message.trim().is_empty() {
+        return Err(fail(format!("an error with no message: {e:?}")));
+    }
+    if field.as_ref().is_some_and(|f| f.is_empty()) {
+        return Err(fail(format!("an error with an empty field: {e:?}")));
+    }
+    if let Some(c) = shown.chars().find(|c| c.is_control()) {
+        return Err(fail(format!(
+            "the message holds the control character {:?}: {shown:?}",
+            c
+        )));
+    }
+    let Some((_, bytes)) = texts.iter().find(|(n, _)| n == file) else {
+        return Err(fail(format!("the error names another file: {e:?}")));
+    };
+    if !shown.starts_with(file.as_str()) {
+        return Err(fail(format!(
+            "the message does not start with the file: {shown}"
+        )));
+    }
+    if line == 0 {
+        return Ok(());
+    }
+    // Lines end at `\n`; a text of n of them has n + 1 lines (the last
+    // perhaps empty: the end of the file).
+    let text = text(bytes);
+    let lines: Vec<&str> = text.split('\n').collect();
+    let Some(l) = lines.get(line - 1) else {
+        return Err(fail(format!(
+            "line {line}, of a text of {} lines: {shown}",
+            lines.len()
+        )));
+    };
+    if let Some(column) = column {
+        let width = l.chars().count();
+        if column == 0 || column > width + 1 {
+            return Err(fail(format!(
+                "column {column} of line {line}, of {width} characters: {shown}"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// toml_edit 0.25.21 panicked ("setting a key should set a prefix", in its
+/// `document::on_table`) on this text, when the loader parsed it again to
+/// place the toml crate's error: its recursion guard counts keys until an
+/// `=` and, past 80, turns keys into errors, so after these 162 the `[` at
+/// the end gets no key. The loader now asks toml_edit only about text that
+/// is TOML.
+#[test]
+fn keys_without_values_then_a_table_at_the_end_are_an_error_not_a_panic() {
+    let text = format!("a = {{{}}}\n[", "x,".repeat(162));
+    let e = Scenario::from_bytes("fuzz.toml", text.as_bytes()).unwrap_err();
+    error_holds(&e, &[("fuzz.toml", text.as_bytes())]).unwrap();
+    let Error::Scenario(e) = e else {
+        panic!("{e:?}")
+    };
+    assert_eq!((e.line, e.column), (1, 7), "{e}");
+    // The same where toml_edit would place a duplicate key.
+    let text = format!("a = {{{}}}\n[\ncols = 1\ncols = 2\n", "x,".repeat(162));
+    let e = Scenario::from_bytes("fuzz.toml", text.as_bytes()).unwrap_err();
+    error_holds(&e, &[("fuzz.toml", text.as_bytes())]).unwrap();
+}
