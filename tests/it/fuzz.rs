@@ -5,6 +5,7 @@
 //! file's text.
 
 use proptest::test_runner::TestCaseError;
+use skyroute_core::movingai::{parse_map, parse_scen};
 use skyroute_core::{Error, Scenario};
 
 type TestCaseResult = Result<(), TestCaseError>;
@@ -92,4 +93,33 @@ fn keys_without_values_then_a_table_at_the_end_are_an_error_not_a_panic() {
     let text = format!("a = {{{}}}\n[\ncols = 1\ncols = 2\n", "x,".repeat(162));
     let e = Scenario::from_bytes("fuzz.toml", text.as_bytes()).unwrap_err();
     error_holds(&e, &[("fuzz.toml", text.as_bytes())]).unwrap();
+}
+
+/// The Moving AI loaders quoted the file's text in their messages as it
+/// was: a NUL, or an escape sequence that a terminal would obey.
+#[test]
+fn movingai_errors_escape_the_control_characters_they_quote() {
+    let scen_query = "version 1\n0\tm\t1\t1\t0\t0\t0\t0\t1\x1b[2J\n";
+    for (e, text, quoted) in [
+        (parse_map("fuzz.map", "\0"), "\0", "found `\\u{0}`"),
+        (
+            parse_map("fuzz.map", "type octile\nheight \x1b[31m\n"),
+            "type octile\nheight \x1b[31m\n",
+            "found `\\u{1b}[31m`",
+        ),
+        (
+            parse_scen("fuzz.map", "\u{e}\0\0").map(|_| unreachable!()),
+            "\u{e}\0\0",
+            "found `\\u{e}\\u{0}\\u{0}`",
+        ),
+        (
+            parse_scen("fuzz.map", scen_query).map(|_| unreachable!()),
+            scen_query,
+            "found `1\\u{1b}[2J`",
+        ),
+    ] {
+        let e = e.unwrap_err();
+        error_holds(&e, &[("fuzz.map", text.as_bytes())]).unwrap();
+        assert!(e.to_string().contains(quoted), "{e}");
+    }
 }

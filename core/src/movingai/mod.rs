@@ -32,6 +32,7 @@ pub use scen::{QUERY_FIELDS, Query, QueryError, load_scen, map_path_for, parse_s
 pub use crate::error::FormatError;
 
 use crate::error::Error;
+use crate::scenario::one_line;
 use std::path::Path;
 
 /// The speed given to the aircraft of a benchmark scenario (any positive
@@ -44,7 +45,8 @@ pub const REL_TOLERANCE: f64 = 1e-3;
 /// Absolute tolerance on a length.
 pub const ABS_TOLERANCE: f64 = 0.01;
 
-/// A [`FormatError`] at a line of a file.
+/// A [`FormatError`] at a line of a file; control characters the message
+/// quotes from the file are escaped.
 fn err<T, E: From<FormatError>>(
     file: &str,
     line: usize,
@@ -54,7 +56,7 @@ fn err<T, E: From<FormatError>>(
         file: file.to_string(),
         line,
         field: None,
-        message: message.into(),
+        message: one_line(&message.into()),
     }
     .into())
 }

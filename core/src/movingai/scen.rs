@@ -3,6 +3,7 @@
 use super::{FormatError, err, lines, read_text};
 use crate::error::Error;
 use crate::model::airspace::Grid;
+use crate::scenario::one_line;
 use std::path::{Path, PathBuf};
 
 /// One query of a `.map.scen` file.
@@ -156,7 +157,7 @@ pub fn parse_scen(file: &str, text: &str) -> Result<Vec<Query>, Error> {
             file: file.to_string(),
             line: n,
             field: Some(QUERY_FIELDS[k].to_string()),
-            message,
+            message: one_line(&message),
         };
         let int = |k: usize| -> Result<u32, FormatError> {
             fields[k]

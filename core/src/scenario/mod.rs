@@ -17,6 +17,7 @@ mod validate;
 
 pub use crate::error::LoadError;
 pub use builder::ScenarioBuilder;
+pub(crate) use path::one_line;
 
 use crate::error::{Error, SetupError};
 use crate::model::airspace::{Area, Grid, Traffic, Weather};

@@ -33,7 +33,7 @@ pub(super) fn format_path(path: &[Seg]) -> String {
 }
 
 /// A message on one line: control characters (of a quoted key, say) escaped.
-pub(super) fn one_line(message: &str) -> String {
+pub(crate) fn one_line(message: &str) -> String {
     let mut s = String::new();
     for c in message.trim().chars() {
         if c.is_control() {
