@@ -123,3 +123,23 @@ fn movingai_errors_escape_the_control_characters_they_quote() {
         assert!(e.to_string().contains(quoted), "{e}");
     }
 }
+
+/// A map short of rows was an error at the line after the last, which a
+/// file that does not end in a line end does not have.
+#[test]
+fn a_map_short_of_rows_is_an_error_at_the_end_of_the_file() {
+    for (text, line) in [
+        ("type octile\nheight 3\nwidth 1\nmap\n.\n.", 6),
+        ("type octile\nheight 3\nwidth 1\nmap\n.\n.\n", 7),
+        ("type octile\nheight 3\nwidth 1\nmap", 4),
+        ("type octile\nheight 3\nwidth 1\nmap\n", 5),
+    ] {
+        let e = parse_map("fuzz.map", text).unwrap_err();
+        error_holds(&e, &[("fuzz.map", text.as_bytes())]).unwrap();
+        let Error::MovingAi(e) = e else {
+            panic!("{e:?}")
+        };
+        assert_eq!(e.line, line, "{text:?}: {e}");
+        assert!(e.message.contains("expected 3 map rows"), "{e}");
+    }
+}

@@ -216,9 +216,12 @@ pub fn parse_map(file: &str, text: &str) -> Result<Scenario, Error> {
         }
     }
     if y < height {
+        // At the end of the file: the line after the last one if that ends
+        // in a line end, else the last one.
+        let end = last_line + usize::from(text.ends_with('\n'));
         return err(
             file,
-            last_line + 1,
+            end,
             format!("expected {height} map rows (height), found {y}"),
         );
     }
