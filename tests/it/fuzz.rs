@@ -6,12 +6,34 @@
 
 use proptest::test_runner::TestCaseError;
 use skyroute_core::movingai::{parse_map, parse_scen};
-use skyroute_core::{Error, Scenario};
+use skyroute_core::{Error, PlanOutcome, Rules, Scenario, Search, SearchOptions, plan};
+use std::cell::RefCell;
+use std::path::{Path, PathBuf};
+
+/// The largest grid whose rules are compiled, in cells.
+const MAX_CELLS: usize = 1 << 16;
+/// The largest state space planned, in states.
+const MAX_STATES: usize = 1 << 18;
 
 type TestCaseResult = Result<(), TestCaseError>;
 
+thread_local! {
+    /// How far the inputs of the target running on this thread got (how
+    /// many loaded, planned, ...), for its summary.
+    static REACHED: RefCell<std::collections::BTreeMap<&'static str, u64>> = RefCell::default();
+}
+
+/// Counts an input that got this far.
+fn reached(what: &'static str) {
+    REACHED.with_borrow_mut(|r| *r.entry(what).or_default() += 1);
+}
+
 fn fail(message: impl Into<String>) -> TestCaseError {
     TestCaseError::fail(message.into())
+}
+
+fn repo(p: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(p)
 }
 
 /// The text of bytes for the loaders that take text: invalid UTF-8
@@ -68,6 +90,68 @@ fn error_holds(e: &Error, texts: &[(&str, &[u8])]) -> TestCaseResult {
         if column == 0 || column > width + 1 {
             return Err(fail(format!(
                 "column {column} of line {line}, of {width} characters: {shown}"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// That a scenario that loaded writes out and reads back equal, gets its
+/// rules, and (when small) plans.
+fn scenario_holds(s: &Scenario) -> TestCaseResult {
+    reached("loaded");
+    let written = s.to_toml();
+    match Scenario::from_toml("written", &written) {
+        Ok(back) if back == *s => {}
+        Ok(back) => {
+            return Err(fail(format!(
+                "written out and read back, the scenario differs:\n{written}\n{s:?}\n{back:?}"
+            )));
+        }
+        Err(e) => {
+            return Err(fail(format!(
+                "written out, the scenario does not read back: {e}\n{written}"
+            )));
+        }
+    }
+    if s.grid.cell_count() > MAX_CELLS {
+        return Ok(());
+    }
+    let rules = Rules::for_scenario(s)
+        .map_err(|e| fail(format!("a scenario that loaded gets no rules: {e}")))?;
+    match Search::states_needed(&rules) {
+        Ok((states, ..)) if states <= MAX_STATES => {}
+        Ok(_) => return Ok(()),
+        Err(e) => {
+            return if e.to_string().trim().is_empty() {
+                Err(fail("an error with no message"))
+            } else {
+                Ok(())
+            };
+        }
+    }
+    let p = plan(&rules, SearchOptions::default())
+        .map_err(|e| fail(format!("a small scenario does not plan: {e}")))?;
+    reached(if p.found() {
+        "routes found"
+    } else {
+        "planned, no route"
+    });
+    if let PlanOutcome::Found(f) = &p.outcome {
+        let cells = &f.route.cells;
+        if cells.first() != Some(&rules.start) || cells.last() != Some(&rules.goal) {
+            return Err(fail(format!(
+                "a route from {:?} to {:?}, for {} to {}",
+                cells.first(),
+                cells.last(),
+                rules.start,
+                rules.goal
+            )));
+        }
+        if !f.terms.total.is_finite() {
+            return Err(fail(format!(
+                "a route found at a cost of {}",
+                f.terms.total
             )));
         }
     }
@@ -142,4 +226,31 @@ fn a_map_short_of_rows_is_an_error_at_the_end_of_the_file() {
         assert_eq!(e.line, line, "{text:?}: {e}");
         assert!(e.message.contains("expected 3 map rows"), "{e}");
     }
+}
+
+/// A speed so small (5e-324 kt, the least f64) that the default time step
+/// is infinite loaded, and wrote out as `time_step_s = inf`, which does
+/// not read back (the rules refused it too). It is refused at the speed;
+/// with a time step given, it loads, writes out and reads back.
+#[test]
+fn a_speed_whose_default_time_step_is_infinite_is_refused_at_the_speed() {
+    let text = std::fs::read_to_string(repo("scenarios/update.toml")).unwrap();
+    let slow = text.replace("speed_kt = 450.0", "speed_kt = 5e-324");
+    assert_ne!(slow, text);
+    let e = Scenario::from_bytes("fuzz.toml", slow.as_bytes()).unwrap_err();
+    error_holds(&e, &[("fuzz.toml", slow.as_bytes())]).unwrap();
+    let Error::Scenario(e) = e else {
+        panic!("{e:?}")
+    };
+    assert_eq!(e.field.as_deref(), Some("aircraft.speed_kt"), "{e}");
+    let line = slow
+        .lines()
+        .position(|l| l.starts_with("speed_kt"))
+        .unwrap()
+        + 1;
+    assert_eq!(e.line, line, "{e}");
+    assert!(e.message.contains("5e-324"), "{e}");
+    let stepped = slow.replace("[search]\n", "[search]\ntime_step_s = 30.0\n");
+    let s = Scenario::from_bytes("fuzz.toml", stepped.as_bytes()).unwrap();
+    scenario_holds(&s).unwrap();
 }

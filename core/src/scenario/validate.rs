@@ -427,6 +427,15 @@ impl Scenario {
         let mut search = search;
         if given_step.is_none() {
             search.time_step_s = Scenario::default_time_step_s(grid.cell_nmi, aircraft.speed_kt);
+            // A speed so near 0 (5e-324 kt) that the time to fly half a
+            // cell overflows to infinity.
+            if !search.time_step_s.is_finite() {
+                return a.key("speed_kt").err(format!(
+                    "expected a speed at which half a cell takes a finite time (the default \
+                     search.time_step_s), found {:e} kt",
+                    aircraft.speed_kt
+                ));
+            }
         }
         // Obstacles.
         let area_bounds = grid.bounds();
