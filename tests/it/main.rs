@@ -6,12 +6,14 @@
 //! - Default (`cargo test --release`, the README's command): every test,
 //!   with the Moving AI queries sampled (every query of arena, rmtst01 and
 //!   random512-25-0, every 10th of maze512-4-0 and brc202d: 2,036 of the
-//!   13,790) and the property tests at 96 to 400 cases each (about 3,000
-//!   in all). Well under a minute on two cores, after the build.
+//!   13,790), the property tests at 96 to 400 cases each (about 3,000
+//!   in all) and the fuzz targets of `fuzz.rs` (about 1,400 inputs). Well
+//!   under a minute on two cores, after the build.
 //! - Full (`SKYROUTE_FULL_TESTS=1 cargo test --release`, what CI runs):
 //!   the same tests, with every Moving AI query, larger samples of the
-//!   plain search on them, and some 120,000 property cases (2,048 to
-//!   16,384 each). Under 3 minutes on two busy cores.
+//!   plain search on them, some 120,000 property cases (2,048 to 16,384
+//!   each) and about 28,000 fuzz inputs. Under 3 minutes on two busy
+//!   cores.
 //!
 //! `support::full_tier` is the one place that reads the variable;
 //! `PROPTEST_CASES=n` sets every property's cases in either tier. No test
