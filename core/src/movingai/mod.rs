@@ -44,7 +44,8 @@ pub const REL_TOLERANCE: f64 = 1e-3;
 /// Absolute tolerance on a length.
 pub const ABS_TOLERANCE: f64 = 0.01;
 
-/// A [`FormatError`] at a line of a file.
+/// A [`FormatError`] at a line of a file; control characters the message
+/// quotes from the file are escaped.
 fn err<T, E: From<FormatError>>(
     file: &str,
     line: usize,
@@ -65,7 +66,7 @@ const MAX_MESSAGE_CHARS: usize = 300;
 /// A message that shows what it quotes: control and invisible characters
 /// (a byte-order mark, zero-width and direction marks) written as escapes,
 /// and cut after [`MAX_MESSAGE_CHARS`] characters.
-fn printable(message: &str) -> String {
+pub(super) fn printable(message: &str) -> String {
     let invisible = |c: char| {
         c.is_control()
             || matches!(c, '\u{feff}' | '\u{200b}'..='\u{200f}' | '\u{2028}'..='\u{202e}' | '\u{2060}'..='\u{2064}')

@@ -156,7 +156,7 @@ pub fn parse_scen(file: &str, text: &str) -> Result<Vec<Query>, Error> {
             file: file.to_string(),
             line: n,
             field: Some(QUERY_FIELDS[k].to_string()),
-            message,
+            message: super::printable(&message),
         };
         let int = |k: usize| -> Result<u32, FormatError> {
             fields[k]
