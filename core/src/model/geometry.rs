@@ -50,15 +50,25 @@ pub fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     (p - (a + ab * t)).norm()
 }
 
-fn orient(a: Vec2, b: Vec2, c: Vec2) -> f64 {
-    (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)
+/// `(b - a) x (c - a)` with its sign exact (Shewchuk's adaptive
+/// predicate, the `robust` crate): above 0 when `a`, `b`, `c` turn
+/// counter-clockwise, 0 exactly when they lie on one line. Exact for
+/// coordinates of 0 or of magnitude from 2^-300 to 2^400 (no product of
+/// their differences overflows or underflows).
+pub(crate) fn orient(a: Vec2, b: Vec2, c: Vec2) -> f64 {
+    let p = |v: Vec2| robust::Coord { x: v.x, y: v.y };
+    robust::orient2d(p(a), p(b), p(c))
 }
 
 fn on_segment_bbox(a: Vec2, b: Vec2, p: Vec2) -> bool {
     p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
 }
 
-/// Whether the closed segments `a`-`b` and `c`-`d` share a point.
+/// Whether the closed segments `a`-`b` and `c`-`d` share a point: touching
+/// counts, with no tolerance. The signs of the cross products are exact
+/// (Shewchuk's adaptive predicates, for coordinates of 0 or of magnitude
+/// from 2^-300 to 2^400): rounded ones can make two segments nearly in
+/// line cross however far apart they are.
 pub fn segments_intersect(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> bool {
     let d1 = orient(c, d, a);
     let d2 = orient(c, d, b);
@@ -439,6 +449,20 @@ mod tests {
         assert!((r.segment_distance(v2(0.0, 0.0), v2(0.0, 5.0)) - 1.0).abs() < 1e-12);
         // Parallel to an edge, just outside.
         assert!(r.segment_distance(v2(0.0, 2.5), v2(3.0, 2.5)) > 0.49);
+    }
+
+    #[test]
+    fn segments_nearly_in_line_cross_only_when_they_meet() {
+        // On one line in decimals (cells of 0.7 nmi), 12 nmi apart: the
+        // rounded cross products had opposite signs on both sides.
+        let p = |m: i32, k: i32| v2(m as f64 * 0.5 * 0.7, k as f64 * 0.5 * 0.7);
+        let (a, b, c, d) = (p(3, 1), p(7, 7), p(43, 61), p(27, 37));
+        assert!(!segments_intersect(a, b, c, d));
+        assert!(segment_segment_distance(a, b, c, d) > 12.0);
+        // Touching at an end, and overlapping in line, still meet.
+        assert!(segments_intersect(a, b, b, c));
+        assert!(segments_intersect(p(0, 0), p(4, 0), p(2, 0), p(6, 0)));
+        assert!(!segments_intersect(p(0, 0), p(4, 0), p(5, 0), p(6, 0)));
     }
 
     #[test]
