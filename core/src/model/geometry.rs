@@ -386,24 +386,6 @@ fn polygon_segment_distance(pts: &[Vec2], a: Vec2, b: Vec2) -> f64 {
     d
 }
 
-/// Whether a polygon's edges cross each other (other than neighbours at
-/// their shared vertex).
-pub fn polygon_self_intersects(pts: &[Vec2]) -> bool {
-    let n = pts.len();
-    for i in 0..n {
-        for j in i + 1..n {
-            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-            if adjacent {
-                continue;
-            }
-            if segments_intersect(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n]) {
-                return true;
-            }
-        }
-    }
-    false
-}
-
 /// Signed area of a polygon (positive when counter-clockwise).
 pub fn polygon_area(pts: &[Vec2]) -> f64 {
     let n = pts.len();
@@ -474,12 +456,6 @@ mod tests {
         let s = Shape::Polygon(tri);
         assert_eq!(s.segment_distance(v2(-1.0, 1.0), v2(5.0, 1.0)), 0.0);
         assert!((s.segment_distance(v2(-2.0, -1.0), v2(-2.0, 5.0)) - 2.0).abs() < 1e-12);
-        assert!(polygon_self_intersects(&[
-            v2(0.0, 0.0),
-            v2(1.0, 1.0),
-            v2(1.0, 0.0),
-            v2(0.0, 1.0)
-        ]));
     }
 
     #[test]

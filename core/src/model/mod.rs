@@ -1,4 +1,5 @@
-//! The model of the airspace: points and shapes ([`geometry`]), the grid
+//! The model of the airspace: points and shapes ([`geometry`]), polygons
+//! of many vertices ([`polygon`]: the simple-polygon test), the grid
 //! ([`grid`]), its areas and weather ([`airspace`]), other aircraft
 //! ([`traffic`]), and the move directions with their cell footprints
 //! ([`moves`]).
@@ -7,4 +8,5 @@ pub mod airspace;
 pub mod geometry;
 pub mod grid;
 pub mod moves;
+pub mod polygon;
 pub mod traffic;

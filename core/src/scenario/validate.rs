@@ -10,8 +10,9 @@ use super::{
     MAX_TIME_SLOTS, MAX_WEIGHT, MIN_CELL_NMI, Scenario, SearchSettings, Update,
 };
 use crate::model::airspace::{Area, AreaKind, Grid, Motion, Traffic, Weather};
-use crate::model::geometry::{Rect, Shape, Vec2, polygon_area, polygon_self_intersects, v2};
+use crate::model::geometry::{Rect, Shape, Vec2, polygon_area, v2};
 use crate::model::moves::Neighborhood;
+use crate::model::polygon::polygon_self_intersects;
 
 pub(super) fn finite(at: &At, x: f64) -> Result<f64, Invalid> {
     if x.is_finite() {
