@@ -1,7 +1,9 @@
 //! Polygons of many vertices: whether one is simple, by a sweep line in
-//! O(n log n) ([`polygon_self_intersects`]).
+//! O(n log n) ([`polygon_self_intersects`]), and its edges bucketed by
+//! place ([`EdgeIndex`]), so that a test near a point or a segment looks
+//! at the edges near it only.
 
-use super::geometry::{Vec2, orient, segments_intersect, v2};
+use super::geometry::{Rect, Vec2, orient, segments_intersect, v2};
 use std::cmp::Ordering;
 use std::collections::BTreeSet;
 use std::ops::Bound;
@@ -180,6 +182,235 @@ impl PartialEq for Seg {
 
 impl Eq for Seg {}
 
+/// A polygon's edges bucketed by place: a uniform grid of square buckets
+/// over the polygon's bounding box, each listing the edges that pass
+/// through it (a long edge in every bucket along it), so that
+/// [`EdgeIndex::any_near`] looks at the edges near a rectangle only.
+#[derive(Debug)]
+pub struct EdgeIndex<'a> {
+    pts: &'a [Vec2],
+    grid: Buckets,
+    /// The edges of bucket `i` are `edges[start[i]..start[i + 1]]`, buckets
+    /// row by row.
+    start: Vec<u32>,
+    edges: Vec<u32>,
+    /// The edges already visited by the current query: `seen[e] == stamp`.
+    seen: Vec<u32>,
+    stamp: u32,
+}
+
+impl<'a> EdgeIndex<'a> {
+    /// Buckets the edges of the polygon `pts` (edge `i` from `pts[i]` to
+    /// `pts[i + 1]`, the last to `pts[0]`) into squares of side `side`, or
+    /// larger ones where those would be more than some four per edge or
+    /// 4,096 along an axis, or would list the edges more than some 16
+    /// times each over (long edges through many buckets). An edge is
+    /// listed in every bucket that it comes within `slack` of, which
+    /// should exceed the rounding of the coordinates (a few ulps of the
+    /// largest).
+    pub fn new(pts: &'a [Vec2], side: f64, slack: f64) -> EdgeIndex<'a> {
+        let n = pts.len();
+        let budget = 16 * n as u64 + (1 << 20);
+        let mut side = side;
+        // Each edge's buckets once: `last[i]` is the last edge listed in
+        // bucket `i` (an edge's pieces share buckets).
+        let mut last = Vec::new();
+        let (grid, mut start) = loop {
+            let grid = Buckets::over(pts, side, slack);
+            let buckets = grid.cols * grid.rows;
+            last.clear();
+            last.resize(buckets, u32::MAX);
+            let mut start = vec![0u32; buckets + 1];
+            let mut total = 0u64;
+            for e in 0..n {
+                grid.of_edge(pts, e, slack, |i| {
+                    if last[i] != e as u32 {
+                        last[i] = e as u32;
+                        start[i + 1] += 1;
+                        total += 1;
+                    }
+                });
+            }
+            if total <= budget || buckets == 1 {
+                break (grid, start);
+            }
+            side = grid.side * 2.0;
+        };
+        for i in 1..start.len() {
+            start[i] += start[i - 1];
+        }
+        let mut fill = start.clone();
+        let mut edges = vec![0u32; start[start.len() - 1] as usize];
+        last.fill(u32::MAX);
+        for e in 0..n {
+            grid.of_edge(pts, e, slack, |i| {
+                if last[i] != e as u32 {
+                    last[i] = e as u32;
+                    edges[fill[i] as usize] = e as u32;
+                    fill[i] += 1;
+                }
+            });
+        }
+        EdgeIndex {
+            pts,
+            grid,
+            start,
+            edges,
+            seen: vec![0; n],
+            stamp: 0,
+        }
+    }
+
+    /// Whether `f` holds for an edge `(pts[i], pts[i + 1])` whose box
+    /// meets `r`: `f` is called on every edge with a point in `r` (and
+    /// maybe others whose box meets it; each edge once), until it says
+    /// yes.
+    pub fn any_near(&mut self, r: &Rect, mut f: impl FnMut(Vec2, Vec2) -> bool) -> bool {
+        let Some((c0, c1, r0, r1)) = self.grid.of_rect(r) else {
+            return false;
+        };
+        self.stamp = self.stamp.wrapping_add(1);
+        if self.stamp == 0 {
+            self.seen.fill(0);
+            self.stamp = 1;
+        }
+        let n = self.pts.len();
+        for row in r0..=r1 {
+            for col in c0..=c1 {
+                let i = row * self.grid.cols + col;
+                for &e in &self.edges[self.start[i] as usize..self.start[i + 1] as usize] {
+                    let e = e as usize;
+                    if self.seen[e] == self.stamp {
+                        continue;
+                    }
+                    self.seen[e] = self.stamp;
+                    let (a, b) = (self.pts[e], self.pts[(e + 1) % n]);
+                    let boxed = Rect {
+                        min: a.inf(&b),
+                        max: a.sup(&b),
+                    };
+                    if boxed.intersects(r) && f(a, b) {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+}
+
+/// The buckets of an [`EdgeIndex`]: `cols` x `rows` squares of side
+/// `side` from `origin`, the last of each axis holding all beyond it.
+#[derive(Clone, Copy, Debug)]
+struct Buckets {
+    origin: Vec2,
+    side: f64,
+    cols: usize,
+    rows: usize,
+}
+
+impl Buckets {
+    const MOST_PER_AXIS: usize = 1 << 12;
+
+    fn over(pts: &[Vec2], side: f64, slack: f64) -> Buckets {
+        let mut b = Rect {
+            min: v2(f64::INFINITY, f64::INFINITY),
+            max: v2(f64::NEG_INFINITY, f64::NEG_INFINITY),
+        };
+        for p in pts {
+            b.min = b.min.inf(p);
+            b.max = b.max.sup(p);
+        }
+        let b = b.grown(slack);
+        let (w, h) = (b.max.x - b.min.x, b.max.y - b.min.y);
+        let most = (4 * pts.len() + 16) as f64;
+        let side = side
+            .max((w * h / most).sqrt())
+            .max(w.max(h) / Self::MOST_PER_AXIS as f64);
+        if !(side.is_finite() && side > 0.0 && b.min.x.is_finite() && b.min.y.is_finite()) {
+            // No polygon, or one too large for buckets: a single one.
+            return Buckets {
+                origin: Vec2::zeros(),
+                side: f64::INFINITY,
+                cols: 1,
+                rows: 1,
+            };
+        }
+        // Enough buckets from `b.min` to pass `b.max`, within the most.
+        let count = |len: f64| {
+            ((len / side) as usize)
+                .saturating_add(1)
+                .min(Self::MOST_PER_AXIS)
+        };
+        Buckets {
+            origin: b.min,
+            side,
+            cols: count(w),
+            rows: count(h),
+        }
+    }
+
+    /// The buckets `lo..=hi` along an axis of `count` from `origin` that
+    /// the interval `[x0, x1]` meets; the map from a coordinate to its
+    /// bucket is monotone, so that the buckets of a point within an
+    /// interval are among the interval's.
+    fn axis(&self, x0: f64, x1: f64, origin: f64, count: usize) -> Option<(usize, usize)> {
+        if count == 1 {
+            return (x0 <= x1).then_some((0, 0));
+        }
+        let at = |x: f64| ((x - origin) / self.side).floor();
+        let (lo, hi) = (at(x0), at(x1));
+        if !(hi >= 0.0 && lo < count as f64 && lo <= hi) {
+            return None;
+        }
+        Some((lo.max(0.0) as usize, (hi as usize).min(count - 1)))
+    }
+
+    /// The buckets `(c0, c1, r0, r1)` that `r` meets, if any.
+    fn of_rect(&self, r: &Rect) -> Option<(usize, usize, usize, usize)> {
+        let (c0, c1) = self.axis(r.min.x, r.max.x, self.origin.x, self.cols)?;
+        let (r0, r1) = self.axis(r.min.y, r.max.y, self.origin.y, self.rows)?;
+        Some((c0, c1, r0, r1))
+    }
+
+    /// Calls `f` on every bucket that the edge `e` of `pts` comes within
+    /// `slack` of (and some more about it): the edge is cut into pieces
+    /// no longer than a bucket, each listed in the buckets its box, grown
+    /// by `slack`, meets. A bucket may be called more than once, for the
+    /// pieces that meet in it.
+    fn of_edge(&self, pts: &[Vec2], e: usize, slack: f64, mut f: impl FnMut(usize)) {
+        let (a, b) = (pts[e], pts[(e + 1) % pts.len()]);
+        let d = b - a;
+        let pieces = (d.x.abs().max(d.y.abs()) / self.side).ceil();
+        let pieces = if pieces >= 1.0 {
+            (pieces as usize).min(2 * Self::MOST_PER_AXIS)
+        } else {
+            1
+        };
+        let mut p = a;
+        for k in 1..=pieces {
+            let q = if k == pieces {
+                b
+            } else {
+                a + d * (k as f64 / pieces as f64)
+            };
+            let r = Rect {
+                min: p.inf(&q),
+                max: p.sup(&q),
+            }
+            .grown(slack);
+            p = q;
+            if let Some((c0, c1, r0, r1)) = self.of_rect(&r) {
+                for row in r0..=r1 {
+                    for col in c0..=c1 {
+                        f(row * self.cols + col);
+                    }
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -339,6 +570,40 @@ mod tests {
         assert!(polygon_self_intersects(&pts));
     }
 
+    #[test]
+    fn an_index_of_long_edges_stays_within_its_budget() {
+        // 20,000 spikes across the whole polygon: in buckets of the side
+        // asked for, each would be listed in a hundred or more.
+        let n = 20_000;
+        let pts: Vec<Vec2> = (0..n)
+            .map(|k| {
+                let t = k as f64 / n as f64 * std::f64::consts::TAU;
+                let r = if k % 2 == 0 { 100.0 } else { 1.0 };
+                v2(r * t.cos(), r * t.sin())
+            })
+            .collect();
+        let mut index = EdgeIndex::new(&pts, 1e-3, 1e-9);
+        assert!(index.edges.len() <= 16 * n + (1 << 20), "{}", index.edges.len());
+        assert!(index.grid.cols > 1);
+        for k in 0..40 {
+            let c = v2((k * 37 % 200) as f64 - 100.0, (k * 53 % 200) as f64 - 100.0);
+            let r = Rect {
+                min: c,
+                max: c + v2(0.5 + k as f64 % 3.0, 0.25),
+            };
+            let mut visited = vec![false; n];
+            index.any_near(&r, |a, _| {
+                visited[pts.iter().position(|&p| p == a).unwrap()] = true;
+                false
+            });
+            for e in 0..n {
+                if r.meets_segment(pts[e], pts[(e + 1) % n]) {
+                    assert!(visited[e], "edge {e} meets {r:?}");
+                }
+            }
+        }
+    }
+
     /// Integer points (ties everywhere), each polygon a random walk of
     /// them, or the same points sorted by angle about a centre (mostly
     /// simple, with collinear vertices, touches and spikes), or either
@@ -455,6 +720,33 @@ mod tests {
         #[test]
         fn sweep_agrees_with_pairwise_on_float_polygons(pts in float_polygon()) {
             prop_assert_eq!(polygon_self_intersects(&pts), pairwise(&pts), "{:?}", pts);
+        }
+
+        /// Every edge with a point in the rectangle is visited, once.
+        #[test]
+        fn edge_index_finds_every_edge_near(
+            pts in prop_oneof![int_polygon(40, 60), float_polygon()],
+            side in prop::sample::select(vec![0.1, 1.0, 7.0, 1000.0]),
+            corner in (-110.0..110.0f64, -110.0..110.0f64),
+            size in (0.0..30.0f64, 0.0..30.0f64),
+        ) {
+            let mut index = EdgeIndex::new(&pts, side, 1e-6);
+            let r = Rect { min: v2(corner.0, corner.1), max: v2(corner.0 + size.0, corner.1 + size.1) };
+            let mut visited = Vec::new();
+            index.any_near(&r, |a, b| {
+                visited.push((a, b));
+                false
+            });
+            let n = pts.len();
+            for e in 0..n {
+                let (a, b) = (pts[e], pts[(e + 1) % n]);
+                let times = visited.iter().filter(|&&v| v == (a, b)).count();
+                let repeats = (0..n).filter(|&k| (pts[k], pts[(k + 1) % n]) == (a, b)).count();
+                prop_assert!(times <= repeats, "edge {} visited {} times", e, times);
+                if r.meets_segment(a, b) {
+                    prop_assert!(times >= 1, "edge {} ({:?}, {:?}) meets {:?}, not visited", e, a, b, r);
+                }
+            }
         }
     }
 }

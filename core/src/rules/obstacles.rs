@@ -3,8 +3,9 @@
 
 use super::{JumpBits, Rule};
 use crate::model::airspace::{CellId, Grid, Weather};
-use crate::model::geometry::{Shape, TOUCH_EPS};
-use crate::model::moves::Moves;
+use crate::model::geometry::{CULL_EPS, Rect, Shape, TOUCH_EPS, Vec2, segment_segment_distance};
+use crate::model::moves::{Move, Moves};
+use crate::model::polygon::EdgeIndex;
 
 /// A fixed-size set of bits.
 #[derive(Clone, Debug, Default)]
@@ -219,8 +220,10 @@ fn mark_cell_moves(grid: &Grid, moves: &Moves, cells: &Bits, masks: &mut [u32]) 
     }
 }
 
-/// Marks every move that passes within `margin` of `shape`.
-fn mark_moves(grid: &Grid, moves: &Moves, shape: &Shape, margin: f64, masks: &mut [u32]) {
+/// The cells `(c0, c1, r0, r1)` (inclusive, clamped to the grid) whose
+/// moves may pass within `margin` of `shape`: its box grown by the margin,
+/// the longest move and a cell.
+fn cells_near(grid: &Grid, moves: &Moves, shape: &Shape, margin: f64) -> (i64, i64, i64, i64) {
     let reach = moves.moves.iter().map(|m| m.len).fold(0.0, f64::max) * grid.cell_nmi;
     let b = shape.bbox().grown(margin + reach + grid.cell_nmi);
     let s = grid.cell_nmi;
@@ -228,6 +231,27 @@ fn mark_moves(grid: &Grid, moves: &Moves, shape: &Shape, margin: f64, masks: &mu
     let r0 = (b.min.y / s).floor().max(0.0) as i64;
     let c1 = ((b.max.x / s).ceil() as i64).min(grid.cols as i64 - 1);
     let r1 = ((b.max.y / s).ceil() as i64).min(grid.rows as i64 - 1);
+    (c0, c1, r0, r1)
+}
+
+/// Marks every move that passes within `margin` of `shape`.
+fn mark_moves(grid: &Grid, moves: &Moves, shape: &Shape, margin: f64, masks: &mut [u32]) {
+    if let Shape::Polygon(pts) = shape {
+        return mark_polygon_moves(grid, moves, pts, shape, margin, masks);
+    }
+    mark_moves_one_by_one(grid, moves, shape, margin, masks);
+}
+
+/// [`mark_moves`] by [`Shape::segment_distance`] of every move near the
+/// shape: the reference for polygons, the way for the other shapes.
+fn mark_moves_one_by_one(
+    grid: &Grid,
+    moves: &Moves,
+    shape: &Shape,
+    margin: f64,
+    masks: &mut [u32],
+) {
+    let (c0, c1, r0, r1) = cells_near(grid, moves, shape, margin);
     for r in r0..=r1 {
         for c in c0..=c1 {
             let from = grid.id(c as u32, r as u32);
@@ -240,6 +264,274 @@ fn mark_moves(grid: &Grid, moves: &Moves, shape: &Shape, margin: f64, masks: &mu
                     masks[from as usize] |= 1 << k;
                 }
             }
+        }
+    }
+}
+
+/// [`mark_moves_one_by_one`] for a polygon, with the same answers, in time
+/// that grows with the moves near its edges rather than with the moves
+/// times the edges. [`Shape::segment_distance`] of a polygon is 0 when an
+/// end of the move is in it
+/// ([`polygon_contains`](crate::model::geometry::polygon_contains)), else
+/// the least [`segment_segment_distance`] to an edge. So a move is marked
+/// when an end's cell centre is inside by the crossing count (worked out
+/// once per cell, a row at a time), or when an edge near it (from an
+/// [`EdgeIndex`]) is within the margin: an end on an edge, the other way
+/// `polygon_contains` says yes, is at distance 0 from it by the very same
+/// [`point_segment_distance`](crate::model::geometry::point_segment_distance)
+/// call, which the edge's distance takes the least of. An edge farther
+/// from the move's box than the margin and some slack above rounding
+/// cannot be within the margin (nor meet the move: the crossing test is
+/// exact), so only the edges near the box are looked at.
+fn mark_polygon_moves(
+    grid: &Grid,
+    moves: &Moves,
+    pts: &[Vec2],
+    shape: &Shape,
+    margin: f64,
+    masks: &mut [u32],
+) {
+    let (c0, c1, r0, r1) = cells_near(grid, moves, shape, margin);
+    if c0 > c1 || r0 > r1 {
+        return;
+    }
+    let reach = |d: fn(&Move) -> i32| {
+        moves
+            .moves
+            .iter()
+            .map(|m| d(m).unsigned_abs() as i64)
+            .max()
+            .unwrap_or(0)
+    };
+    let (dx, dy) = (reach(|m| m.dx), reach(|m| m.dy));
+    let scale = pts
+        .iter()
+        .map(|p| p.x.abs().max(p.y.abs()))
+        .fold(grid.bounds().max.x.max(grid.bounds().max.y), f64::max);
+    let slack = CULL_EPS * (1.0 + scale);
+    let limit = margin + TOUCH_EPS;
+    let mut index = EdgeIndex::new(pts, grid.cell_nmi, slack);
+    // Whether each cell centre of the cells near, and of those their moves
+    // reach, is in the polygon.
+    let w = Window {
+        c0: (c0 - dx).max(0),
+        c1: (c1 + dx).min(grid.cols as i64 - 1),
+        r0: (r0 - dy).max(0),
+        r1: (r1 + dy).min(grid.rows as i64 - 1),
+    };
+    let inside = centres_inside(grid, &w, pts);
+    for r in r0..=r1 {
+        for c in c0..=c1 {
+            let from = grid.id(c as u32, r as u32);
+            let a = grid.centre(from);
+            let a_inside = inside[w.at(c, r)];
+            for (k, m) in moves.moves.iter().enumerate() {
+                let (tc, tr) = (c + m.dx as i64, r + m.dy as i64);
+                let Some(to) = grid.checked_id(tc, tr) else {
+                    continue;
+                };
+                let b = grid.centre(to);
+                let near = a_inside || inside[w.at(tc, tr)] || {
+                    let around = Rect {
+                        min: a.inf(&b),
+                        max: a.sup(&b),
+                    }
+                    .grown(limit * (1.0 + CULL_EPS) + slack);
+                    index.any_near(&around, |p, q| {
+                        segment_segment_distance(a, b, p, q) <= limit
+                    })
+                };
+                if near {
+                    masks[from as usize] |= 1 << k;
+                }
+            }
+        }
+    }
+}
+
+/// A block of cells, `c0..=c1` x `r0..=r1`, inside the grid.
+struct Window {
+    c0: i64,
+    c1: i64,
+    r0: i64,
+    r1: i64,
+}
+
+impl Window {
+    #[inline]
+    fn at(&self, c: i64, r: i64) -> usize {
+        ((r - self.r0) * (self.c1 - self.c0 + 1) + (c - self.c0)) as usize
+    }
+}
+
+/// Whether the centre of every cell of the window is inside the polygon
+/// by [`polygon_contains`](crate::model::geometry::polygon_contains)'s
+/// crossing count: an odd count of the edges that cross the centre's row
+/// east of it, the crossings' abscissas computed as it computes them and
+/// sorted once per row. (Centres on an edge are left to the edge test.)
+fn centres_inside(grid: &Grid, w: &Window, pts: &[Vec2]) -> Vec<bool> {
+    let n = pts.len();
+    let mut inside = vec![false; w.at(w.c1, w.r1) + 1];
+    // The edges by their lower end, to sweep the rows northwards.
+    let mut by_low: Vec<usize> = (0..n).collect();
+    by_low.sort_by(|&i, &j| {
+        let low = |e: usize| pts[e].y.min(pts[(e + 1) % n].y);
+        low(i).total_cmp(&low(j))
+    });
+    let mut next = 0;
+    let mut crossing: Vec<usize> = Vec::new();
+    let mut xs: Vec<f64> = Vec::new();
+    for r in w.r0..=w.r1 {
+        let y = grid.centre(grid.id(w.c0 as u32, r as u32)).y;
+        // The edges whose ends lie on either side of the row: `a.y > y`
+        // for one end only.
+        while next < n && pts[by_low[next]].y.min(pts[(by_low[next] + 1) % n].y) <= y {
+            crossing.push(by_low[next]);
+            next += 1;
+        }
+        crossing.retain(|&e| pts[e].y.max(pts[(e + 1) % n].y) > y);
+        xs.clear();
+        for &e in &crossing {
+            let (a, b) = (pts[e], pts[(e + 1) % n]);
+            if (a.y > y) != (b.y > y) {
+                let x = a.x + (y - a.y) * (b.x - a.x) / (b.y - a.y);
+                if !x.is_nan() {
+                    xs.push(x);
+                }
+            }
+        }
+        xs.sort_by(f64::total_cmp);
+        for c in w.c0..=w.c1 {
+            let p = grid.centre(grid.id(c as u32, r as u32));
+            let east = xs.len() - xs.partition_point(|&x| x <= p.x);
+            inside[w.at(c, r)] = east % 2 == 1;
+        }
+    }
+    inside
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::geometry::v2;
+    use crate::model::moves::Neighborhood;
+    use proptest::prelude::*;
+
+    /// The masks of both ways for the polygon, equal bit for bit.
+    fn same_masks(
+        grid: &Grid,
+        hood: Neighborhood,
+        pts: &[Vec2],
+        margin: f64,
+    ) -> Result<(), String> {
+        let moves = Moves::new(hood);
+        let shape = Shape::Polygon(pts.to_vec());
+        let mut fast = vec![0u32; grid.cell_count()];
+        let mut slow = vec![0u32; grid.cell_count()];
+        mark_moves(grid, &moves, &shape, margin, &mut fast);
+        mark_moves_one_by_one(grid, &moves, &shape, margin, &mut slow);
+        match fast.iter().zip(&slow).position(|(f, s)| f != s) {
+            None => Ok(()),
+            Some(i) => Err(format!(
+                "cell {:?}: {:#b} by the index, {:#b} move by move",
+                grid.col_row(i as CellId),
+                fast[i],
+                slow[i]
+            )),
+        }
+    }
+
+    #[test]
+    fn polygon_masks_match_on_known_polygons() {
+        let grid = Grid {
+            cols: 24,
+            rows: 20,
+            cell_nmi: 1.0,
+        };
+        let polys: Vec<Vec<Vec2>> = vec![
+            // Vertices on cell centres, edges along rows of centres.
+            vec![v2(2.5, 2.5), v2(10.5, 2.5), v2(10.5, 9.5), v2(2.5, 9.5)],
+            // A thin diagonal sliver between centres, and a comb.
+            vec![v2(1.0, 1.0), v2(20.0, 15.0), v2(20.0, 15.2)],
+            (0..8)
+                .flat_map(|k| {
+                    let x = 2.0 + 2.0 * k as f64;
+                    [v2(x, 3.0), v2(x, 17.5), v2(x + 1.0, 17.5), v2(x + 1.0, 3.0)]
+                })
+                .chain([v2(18.5, 2.0), v2(2.0, 2.0)])
+                .collect(),
+            // Partly outside the grid, and far larger than it.
+            vec![v2(-5.0, -5.0), v2(12.5, 4.5), v2(3.0, 30.0)],
+            vec![v2(-1e4, -1e4), v2(1e4, -1e4), v2(0.0, 1e4)],
+        ];
+        for pts in &polys {
+            for hood in [Neighborhood::N8, Neighborhood::N16, Neighborhood::N32] {
+                for margin in [0.0, 0.5, 2.25] {
+                    same_masks(&grid, hood, pts, margin).unwrap();
+                }
+            }
+        }
+        // An edge on the line of a move 12 nmi away (cells of 0.7 nmi, so
+        // the points round): a crossing test that rounds its orientations
+        // says they cross.
+        let grid = Grid {
+            cols: 30,
+            rows: 40,
+            cell_nmi: 0.7,
+        };
+        let pts =
+            [(43, 61), (27, 37), (11, 1)].map(|(x, y)| v2(x as f64 * 0.5, y as f64 * 0.5) * 0.7);
+        same_masks(&grid, Neighborhood::N32, &pts, 0.0).unwrap();
+    }
+
+    fn polygon(side: f64) -> impl Strategy<Value = Vec<Vec2>> {
+        prop_oneof![
+            // Random points on a half-cell lattice: on centres, on grid
+            // lines, on each other's edges.
+            prop::collection::vec(
+                (-2..=(2.0 * side) as i32 + 2, -2..=(2.0 * side) as i32 + 2),
+                3..30
+            )
+            .prop_map(|p| p
+                .iter()
+                .map(|&(x, y)| v2(x as f64 * 0.5, y as f64 * 0.5))
+                .collect()),
+            // Random points anywhere, sorted by angle about the centre
+            // of the grid (mostly simple).
+            prop::collection::vec((-0.1 * side..1.1 * side, -0.1 * side..1.1 * side), 3..60)
+                .prop_map(move |p| {
+                    let c = v2(side / 2.0, side / 2.0);
+                    let mut pts: Vec<Vec2> = p.iter().map(|&(x, y)| v2(x, y)).collect();
+                    pts.sort_by(|a, b| {
+                        let (a, b) = (a - c, b - c);
+                        a.y.atan2(a.x).total_cmp(&b.y.atan2(b.x))
+                    });
+                    pts
+                }),
+        ]
+    }
+
+    proptest! {
+        // A failure is turned into a plain test above, not kept in a file.
+        #![proptest_config(ProptestConfig {
+            failure_persistence: None,
+            ..ProptestConfig::default()
+        })]
+
+        /// The index gives the masks that testing every move against the
+        /// shape gives, on random polygons, grids, cells, margins and
+        /// neighbourhoods.
+        #[test]
+        fn polygon_masks_match_move_by_move(
+            (cols, rows) in (1..24u32, 1..24u32),
+            cell_nmi in prop::sample::select(vec![1.0, 0.5, 0.7, 3.0]),
+            unit_pts in polygon(20.0),
+            margin in prop_oneof![Just(0.0), 0.0..3.0f64],
+            hood in prop::sample::select(vec![Neighborhood::N8, Neighborhood::N16, Neighborhood::N32]),
+        ) {
+            let grid = Grid { cols, rows, cell_nmi };
+            let pts: Vec<Vec2> = unit_pts.iter().map(|p| p * cell_nmi).collect();
+            prop_assert_eq!(same_masks(&grid, hood, &pts, margin * cell_nmi), Ok(()));
         }
     }
 }
