@@ -411,13 +411,23 @@ impl Buckets {
     }
 }
 
+/// Points sorted by their angle about `c`: a star-shaped polygon about
+/// it, simple but where points line up with `c` (for the tests).
+#[cfg(test)]
+pub(crate) fn sort_by_angle(pts: &mut [Vec2], c: Vec2) {
+    pts.sort_by(|a, b| {
+        let (a, b) = (a - c, b - c);
+        a.y.atan2(a.x).total_cmp(&b.y.atan2(b.x))
+    });
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// The quadratic test that the sweep replaces, as it was: the
-    /// reference of the properties below.
+    /// The quadratic test that the sweep replaces (every two edges that
+    /// are not neighbours): the reference of the properties below.
     fn pairwise(pts: &[Vec2]) -> bool {
         let n = pts.len();
         for i in 0..n {
@@ -451,6 +461,22 @@ mod tests {
 
     #[test]
     fn known_polygons() {
+        let comb = [
+            (0.0, 0.0),
+            (5.0, 0.0),
+            (5.0, 3.0),
+            (4.0, 3.0),
+            (4.0, 1.0),
+            (3.0, 1.0),
+            (3.0, 3.0),
+            (2.0, 3.0),
+            (2.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 3.0),
+            (0.0, 3.0),
+        ];
+        let mut reaching = comb;
+        reaching[6] = (4.0, 2.0);
         let cases: &[(&[(f64, f64)], bool)] = &[
             // A square, and one with a vertex on a straight side.
             (&[(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)], false),
@@ -494,38 +520,8 @@ mod tests {
                 true,
             ),
             // A comb of vertical edges, and a tooth that reaches the next.
-            (
-                &[
-                    (0.0, 0.0),
-                    (5.0, 0.0),
-                    (5.0, 3.0),
-                    (4.0, 3.0),
-                    (4.0, 1.0),
-                    (3.0, 1.0),
-                ]
-                .iter()
-                .chain(&[(3.0, 3.0), (2.0, 3.0), (2.0, 1.0), (1.0, 1.0), (1.0, 3.0)])
-                .chain(&[(0.0, 3.0)])
-                .copied()
-                .collect::<Vec<_>>(),
-                false,
-            ),
-            (
-                &[
-                    (0.0, 0.0),
-                    (5.0, 0.0),
-                    (5.0, 3.0),
-                    (4.0, 3.0),
-                    (4.0, 1.0),
-                    (3.0, 1.0),
-                ]
-                .iter()
-                .chain(&[(4.0, 2.0), (2.0, 3.0), (2.0, 1.0), (1.0, 1.0), (1.0, 3.0)])
-                .chain(&[(0.0, 3.0)])
-                .copied()
-                .collect::<Vec<_>>(),
-                true,
-            ),
+            (&comb, false),
+            (&reaching, true),
             // Two long edges that cross, kept apart on the sweep line by a
             // wedge until it ends: they are compared when it does.
             (
@@ -536,11 +532,8 @@ mod tests {
                     (0.0, 10.0),
                     (2.0, 6.0),
                     (5.0, 5.0),
-                ]
-                .iter()
-                .chain(&[(2.0, 4.0)])
-                .copied()
-                .collect::<Vec<_>>(),
+                    (2.0, 4.0),
+                ],
                 true,
             ),
             // -0.0 and 0.0 are one point.
@@ -583,7 +576,11 @@ mod tests {
             })
             .collect();
         let mut index = EdgeIndex::new(&pts, 1e-3, 1e-9);
-        assert!(index.edges.len() <= 16 * n + (1 << 20), "{}", index.edges.len());
+        assert!(
+            index.edges.len() <= 16 * n + (1 << 20),
+            "{}",
+            index.edges.len()
+        );
         assert!(index.grid.cols > 1);
         for k in 0..40 {
             let c = v2((k * 37 % 200) as f64 - 100.0, (k * 53 % 200) as f64 - 100.0);
@@ -620,10 +617,7 @@ mod tests {
                 let mut pts: Vec<Vec2> = p.iter().map(|&(x, y)| v2(x as f64, y as f64)).collect();
                 let c = v2(side as f64 / 2.0 + 0.25, side as f64 / 2.0 + 0.125);
                 if how >= 1 {
-                    pts.sort_by(|a, b| {
-                        let (a, b) = (a - c, b - c);
-                        a.y.atan2(a.x).total_cmp(&b.y.atan2(b.x))
-                    });
+                    sort_by_angle(&mut pts, c);
                 }
                 let n = pts.len();
                 let (i, j) = (i.index(n), j.index(n));
@@ -675,10 +669,7 @@ mod tests {
             let mut pts: Vec<Vec2> = p.iter().map(|&(x, y)| v2(x, y)).collect();
             let c = pts.iter().sum::<Vec2>() / pts.len() as f64;
             if pts.len().is_multiple_of(2) {
-                pts.sort_by(|a, b| {
-                    let (a, b) = (a - c, b - c);
-                    a.y.atan2(a.x).total_cmp(&b.y.atan2(b.x))
-                });
+                sort_by_angle(&mut pts, c);
             }
             pts
         })

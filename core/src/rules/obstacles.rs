@@ -415,6 +415,7 @@ mod tests {
     use super::*;
     use crate::model::geometry::v2;
     use crate::model::moves::Neighborhood;
+    use crate::model::polygon::sort_by_angle;
     use proptest::prelude::*;
 
     /// The masks of both ways for the polygon, equal bit for bit.
@@ -502,10 +503,7 @@ mod tests {
                 .prop_map(move |p| {
                     let c = v2(side / 2.0, side / 2.0);
                     let mut pts: Vec<Vec2> = p.iter().map(|&(x, y)| v2(x, y)).collect();
-                    pts.sort_by(|a, b| {
-                        let (a, b) = (a - c, b - c);
-                        a.y.atan2(a.x).total_cmp(&b.y.atan2(b.x))
-                    });
+                    sort_by_angle(&mut pts, c);
                     pts
                 }),
         ]
