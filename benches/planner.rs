@@ -18,6 +18,10 @@
 //!   and (`* hotkey`) all that the Amax hotkey does (new rules, the search
 //!   run to the end, the plan).
 //! - `render/*`: one frame of the TUI at 120 x 40 into a TestBackend.
+//! - `polygon/*`: the simple-polygon test of a wavy star of 10^4 and 10^5
+//!   vertices, and compiling a 512 x 512 airspace with one restricted
+//!   polygon of 10^4 vertices (the scenario checked again, then the
+//!   obstacle masks).
 //!
 //! Every benchmark first checks its answers (the optimal lengths, the same
 //! cost as the peer) and panics on any mismatch. Before the timed runs it
@@ -470,6 +474,101 @@ fn render_all(c: &mut Criterion) {
     });
 }
 
+// ---------------------------------------------------------------------------
+// Polygons: the simple-polygon test, and compiling a polygon area.
+
+/// A star-shaped polygon of `n` vertices about `(cx, cy)`, so simple: a
+/// wavy radius about `r`, each vertex jittered by up to half a nmi
+/// (a fixed hash of its index).
+fn wavy_polygon(n: usize, cx: f64, cy: f64, r: f64) -> Vec<skyroute_core::Vec2> {
+    (0..n)
+        .map(|k| {
+            let t = k as f64 / n as f64 * std::f64::consts::TAU;
+            let jitter = ((k as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 11) as f64
+                / (1u64 << 53) as f64
+                - 0.5;
+            let rr = r * (1.0 + 0.15 * (9.0 * t).sin()) + jitter;
+            skyroute_core::v2(cx + rr * t.cos(), cy + rr * t.sin())
+        })
+        .collect()
+}
+
+/// A 512 x 512 grid of 1 nmi cells with one restricted polygon of `n`
+/// vertices over most of it.
+fn polygon_scenario(n: usize) -> Scenario {
+    let pts: Vec<String> = wavy_polygon(n, 256.0, 256.0, 200.0)
+        .iter()
+        .map(|p| format!("[{:?}, {:?}]", p.x, p.y))
+        .collect();
+    let text = format!(
+        "name = \"polygon {n}\"\n[grid]\ncols = 512\nrows = 512\ncell_nmi = 1.0\n\
+         [aircraft]\nstart = [1.5, 1.5]\ngoal = [510.5, 510.5]\nspeed_kt = 450.0\n\
+         [limits]\namax_deg = 45.0\n\
+         [[restricted]]\nname = \"wavy\"\npolygon = [{}]\n",
+        pts.join(", ")
+    );
+    Scenario::from_toml("polygon", &text).expect("the polygon scenario is valid")
+}
+
+fn polygon_all(c: &mut Criterion) {
+    use skyroute_core::CompiledAirspace;
+    use skyroute_core::model::geometry::TOUCH_EPS;
+    use skyroute_core::model::polygon::polygon_self_intersects;
+    let mut g = c.benchmark_group("polygon");
+    g.sample_size(10);
+    for n in [10_000, 100_000] {
+        let pts = wavy_polygon(n, 256.0, 256.0, 200.0);
+        assert!(!polygon_self_intersects(&pts), "the wavy polygon is simple");
+        let mut crossed = pts.clone();
+        crossed[n / 3] = pts[2 * n / 3];
+        assert!(polygon_self_intersects(&crossed), "a vertex moved across");
+        let t = median(5, || {
+            black_box(polygon_self_intersects(&pts));
+        });
+        let name = format!("polygon/simple {n}");
+        eprintln!(
+            "{name:<30} skyroute      {:>10.3} ms",
+            t.as_secs_f64() * 1e3
+        );
+        g.bench_function(format!("simple {n}"), |b| {
+            b.iter(|| polygon_self_intersects(black_box(&pts)))
+        });
+    }
+    // Compiling checks the whole scenario again (the simple test included),
+    // then marks every move that touches the polygon.
+    let s = polygon_scenario(10_000);
+    let compiled = CompiledAirspace::compile(&s).expect("compiles");
+    // Its masks, on a sample of moves across the boundary, are what the
+    // shape's distance says.
+    let shape = &s.restricted[0].shape;
+    let (grid, moves) = (compiled.grid(), compiled.moves());
+    for k in 0..4000u32 {
+        let (col, row) = (56 + k % 400, 40 + (k * 7919) % 432);
+        let from = grid.id(col, row);
+        for (dir, m) in moves.moves.iter().enumerate() {
+            let to = grid.id((col as i32 + m.dx) as u32, (row as i32 + m.dy) as u32);
+            let touches = shape.segment_distance(grid.centre(from), grid.centre(to)) <= TOUCH_EPS;
+            assert_eq!(
+                compiled.obstacles().blocks(from, dir).is_some(),
+                touches,
+                "move {dir} from ({col}, {row})"
+            );
+        }
+    }
+    let t = median(3, || {
+        black_box(CompiledAirspace::compile(&s).unwrap());
+    });
+    let name = "polygon/compile 10k 512x512";
+    eprintln!(
+        "{name:<30} skyroute      {:>10.3} ms",
+        t.as_secs_f64() * 1e3
+    );
+    g.bench_function("compile 10k 512x512", |b| {
+        b.iter(|| CompiledAirspace::compile(black_box(&s)).unwrap())
+    });
+    g.finish();
+}
+
 fn config() -> Criterion {
     Criterion::default()
         .warm_up_time(Duration::from_millis(500))
@@ -479,6 +578,6 @@ fn config() -> Criterion {
 criterion_group! {
     name = benches;
     config = config();
-    targets = movingai_all, headings_all, traffic_all, render_all
+    targets = movingai_all, headings_all, traffic_all, render_all, polygon_all
 }
 criterion_main!(benches);
