@@ -50,15 +50,25 @@ pub fn point_segment_distance(p: Vec2, a: Vec2, b: Vec2) -> f64 {
     (p - (a + ab * t)).norm()
 }
 
-fn orient(a: Vec2, b: Vec2, c: Vec2) -> f64 {
-    (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x)
+/// `(b - a) x (c - a)` with its sign exact (Shewchuk's adaptive
+/// predicate, the `robust` crate): above 0 when `a`, `b`, `c` turn
+/// counter-clockwise, 0 exactly when they lie on one line. Exact for
+/// coordinates of 0 or of magnitude from 2^-300 to 2^400 (no product of
+/// their differences overflows or underflows).
+pub(crate) fn orient(a: Vec2, b: Vec2, c: Vec2) -> f64 {
+    let p = |v: Vec2| robust::Coord { x: v.x, y: v.y };
+    robust::orient2d(p(a), p(b), p(c))
 }
 
 fn on_segment_bbox(a: Vec2, b: Vec2, p: Vec2) -> bool {
     p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
 }
 
-/// Whether the closed segments `a`-`b` and `c`-`d` share a point.
+/// Whether the closed segments `a`-`b` and `c`-`d` share a point: touching
+/// counts, with no tolerance. The signs of the cross products are exact
+/// (Shewchuk's adaptive predicates, for coordinates of 0 or of magnitude
+/// from 2^-300 to 2^400): rounded ones can make two segments nearly in
+/// line cross however far apart they are.
 pub fn segments_intersect(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> bool {
     let d1 = orient(c, d, a);
     let d2 = orient(c, d, b);
@@ -376,24 +386,6 @@ fn polygon_segment_distance(pts: &[Vec2], a: Vec2, b: Vec2) -> f64 {
     d
 }
 
-/// Whether a polygon's edges cross each other (other than neighbours at
-/// their shared vertex).
-pub fn polygon_self_intersects(pts: &[Vec2]) -> bool {
-    let n = pts.len();
-    for i in 0..n {
-        for j in i + 1..n {
-            let adjacent = j == i + 1 || (i == 0 && j == n - 1);
-            if adjacent {
-                continue;
-            }
-            if segments_intersect(pts[i], pts[(i + 1) % n], pts[j], pts[(j + 1) % n]) {
-                return true;
-            }
-        }
-    }
-    false
-}
-
 /// Signed area of a polygon (positive when counter-clockwise).
 pub fn polygon_area(pts: &[Vec2]) -> f64 {
     let n = pts.len();
@@ -442,6 +434,20 @@ mod tests {
     }
 
     #[test]
+    fn segments_nearly_in_line_cross_only_when_they_meet() {
+        // On one line in decimals (cells of 0.7 nmi), 12 nmi apart: the
+        // rounded cross products had opposite signs on both sides.
+        let p = |m: i32, k: i32| v2(m as f64 * 0.5 * 0.7, k as f64 * 0.5 * 0.7);
+        let (a, b, c, d) = (p(3, 1), p(7, 7), p(43, 61), p(27, 37));
+        assert!(!segments_intersect(a, b, c, d));
+        assert!(segment_segment_distance(a, b, c, d) > 12.0);
+        // Touching at an end, and overlapping in line, still meet.
+        assert!(segments_intersect(a, b, b, c));
+        assert!(segments_intersect(p(0, 0), p(4, 0), p(2, 0), p(6, 0)));
+        assert!(!segments_intersect(p(0, 0), p(4, 0), p(5, 0), p(6, 0)));
+    }
+
+    #[test]
     fn polygon_distance_and_containment() {
         let tri = vec![v2(0.0, 0.0), v2(4.0, 0.0), v2(0.0, 4.0)];
         assert!(polygon_contains(&tri, v2(1.0, 1.0)));
@@ -450,12 +456,6 @@ mod tests {
         let s = Shape::Polygon(tri);
         assert_eq!(s.segment_distance(v2(-1.0, 1.0), v2(5.0, 1.0)), 0.0);
         assert!((s.segment_distance(v2(-2.0, -1.0), v2(-2.0, 5.0)) - 2.0).abs() < 1e-12);
-        assert!(polygon_self_intersects(&[
-            v2(0.0, 0.0),
-            v2(1.0, 1.0),
-            v2(1.0, 0.0),
-            v2(0.0, 1.0)
-        ]));
     }
 
     #[test]
