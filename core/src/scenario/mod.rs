@@ -54,10 +54,10 @@ pub const CASE1_TOML: &str = include_str!("../../../scenarios/case1.toml");
 /// A validated scenario: from a file ([`Scenario::load`],
 /// [`Scenario::from_toml`]) or built in code ([`Scenario::builder`]), never
 /// by a struct literal outside this crate. Its fields may be read and
-/// changed, but a change is not checked: to change a scenario and have it
-/// checked again, use [`Scenario::to_builder`] and
-/// [`build`](ScenarioBuilder::build) (a gate moved off the grid by hand
-/// makes [`crate::rules::Rules::for_scenario`] panic).
+/// changed; a change is checked where the rules are made
+/// ([`crate::rules::Rules::for_scenario`] and [`crate::rules::Rules::on`]
+/// fail, naming the field, on what a file may not hold), or at once with
+/// [`Scenario::to_builder`] and [`build`](ScenarioBuilder::build).
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub struct Scenario {
