@@ -337,7 +337,12 @@ impl Simulator {
         } else {
             Vec::new()
         };
-        let distance_nmi = track.windows(2).map(|w| (w[1].0 - w[0].0).norm()).sum();
+        // + 0.0: an empty sum of f64 is -0.0, which prints as "-0.00".
+        let distance_nmi = track
+            .windows(2)
+            .map(|w| (w[1].0 - w[0].0).norm())
+            .sum::<f64>()
+            + 0.0;
         Flight {
             cells: self.cells.clone(),
             track,

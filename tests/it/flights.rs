@@ -226,3 +226,16 @@ fn a_head_on_aircraft_is_a_loss_of_separation_and_exits_4() {
     assert_eq!(v["status"], "arrived");
     assert_eq!(v["conflicts"], serde_json::json!([]));
 }
+
+#[test]
+fn a_flight_that_cannot_leave_exits_4_and_prints_no_negative_zero() {
+    let out = Command::new(env!("CARGO_BIN_EXE_skyroute"))
+        .args(["fly", "scenarios/no_route.toml"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs");
+    assert_eq!(out.status.code(), Some(4));
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("stopped: no route, 0.00 nmi"), "{text}");
+    assert!(!text.contains("-0.00"), "{text}");
+}
