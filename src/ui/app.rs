@@ -92,6 +92,8 @@ pub struct App {
     pub(in crate::ui) mode: Mode,
     /// How far the help screen is scrolled.
     pub(in crate::ui) help_scroll: u16,
+    /// The mode the help was opened from, which closing it returns to.
+    pub(in crate::ui) help_return: Mode,
     pub(in crate::ui) rules: Rules,
     /// The stepping search: the one planner, stepped.
     pub(in crate::ui) search: Search,
@@ -172,6 +174,7 @@ impl App {
             save_path,
             mode: Mode::Normal,
             help_scroll: 0,
+            help_return: Mode::Normal,
             rules: rules.clone(),
             search,
             steps: 0,

@@ -1089,3 +1089,17 @@ fn playback_logs_each_conflict_in_red_when_it_begins() {
         assert_eq!(buf[(col, row as u16)].fg, red, "{needle}");
     }
 }
+
+#[test]
+fn closing_the_help_returns_to_the_mode_it_was_opened_from() {
+    for (keys, back) in [("?", Mode::Normal), ("i?", Mode::Inspect)] {
+        let mut a = app("case1.toml");
+        skyroute::ui::replay(&mut a, &parse_keys(keys).unwrap());
+        assert_eq!(a.mode(), Mode::Help, "{keys}");
+        for close in ["?", "<esc>"] {
+            let mut b = app("case1.toml");
+            skyroute::ui::replay(&mut b, &parse_keys(&format!("{keys}{close}")).unwrap());
+            assert_eq!(b.mode(), back, "{keys} then {close}");
+        }
+    }
+}

@@ -8,10 +8,11 @@ use crate::ui::layout::MapLayout;
 
 pub(super) fn toggle_help(app: &mut App) {
     app.help_scroll = 0;
-    app.mode = if app.mode == Mode::Help {
-        Mode::Normal
+    if app.mode == Mode::Help {
+        app.mode = app.help_return;
     } else {
-        Mode::Help
+        app.help_return = app.mode;
+        app.mode = Mode::Help;
     }
 }
 
