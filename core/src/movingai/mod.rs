@@ -32,6 +32,7 @@ pub use scen::{QUERY_FIELDS, Query, QueryError, load_scen, map_path_for, parse_s
 pub use crate::error::FormatError;
 
 use crate::error::Error;
+use crate::scenario::one_line;
 use std::path::Path;
 
 /// The speed given to the aircraft of a benchmark scenario (any positive
@@ -55,35 +56,9 @@ fn err<T, E: From<FormatError>>(
         file: file.to_string(),
         line,
         field: None,
-        message: printable(&message.into()),
+        message: one_line(&message.into()),
     }
     .into())
-}
-
-/// The most characters of a message: the input it quotes is cut.
-const MAX_MESSAGE_CHARS: usize = 300;
-
-/// A message that shows what it quotes: control and invisible characters
-/// (a byte-order mark, zero-width and direction marks) written as escapes,
-/// and cut after [`MAX_MESSAGE_CHARS`] characters.
-pub(super) fn printable(message: &str) -> String {
-    let invisible = |c: char| {
-        c.is_control()
-            || matches!(c, '\u{feff}' | '\u{200b}'..='\u{200f}' | '\u{2028}'..='\u{202e}' | '\u{2060}'..='\u{2064}')
-    };
-    let mut out = String::new();
-    for (i, c) in message.chars().enumerate() {
-        if i == MAX_MESSAGE_CHARS {
-            out.push_str("...");
-            break;
-        }
-        if invisible(c) {
-            out.extend(c.escape_unicode());
-        } else {
-            out.push(c);
-        }
-    }
-    out
 }
 
 /// A file's name (for errors) and its text.
@@ -135,7 +110,11 @@ mod tests {
             "\0".repeat(1 << 20)
         );
         let e = parse_map("nul.map", &nul_line).unwrap_err().to_string();
-        assert!(e.len() < 4 * MAX_MESSAGE_CHARS, "{} bytes", e.len());
+        assert!(
+            e.len() < 4 * crate::scenario::MAX_MESSAGE_CHARS,
+            "{} bytes",
+            e.len()
+        );
         assert!(!e.contains('\0'), "{e:?}");
     }
 }

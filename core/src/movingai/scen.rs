@@ -156,7 +156,7 @@ pub fn parse_scen(file: &str, text: &str) -> Result<Vec<Query>, Error> {
             file: file.to_string(),
             line: n,
             field: Some(QUERY_FIELDS[k].to_string()),
-            message: super::printable(&message),
+            message: crate::scenario::one_line(&message),
         };
         let int = |k: usize| -> Result<u32, FormatError> {
             fields[k]

@@ -17,6 +17,9 @@ mod validate;
 
 pub use crate::error::LoadError;
 pub use builder::ScenarioBuilder;
+#[cfg(test)]
+pub(crate) use path::MAX_MESSAGE_CHARS;
+pub(crate) use path::one_line;
 
 use crate::error::{Error, SetupError};
 use crate::model::airspace::{Area, Grid, Traffic, Weather};

@@ -32,12 +32,25 @@ pub(super) fn format_path(path: &[Seg]) -> String {
     s
 }
 
-/// A message on one line: control characters (of a quoted key, say) escaped.
-pub(super) fn one_line(message: &str) -> String {
+/// The most characters of a message: the input it quotes is cut.
+pub(crate) const MAX_MESSAGE_CHARS: usize = 300;
+
+/// A message on one line that shows what it quotes (of a file, a key):
+/// control characters escaped (`\n`, `\u{0}`), invisible ones too (a
+/// byte-order mark, zero-width and direction marks), and cut after
+/// [`MAX_MESSAGE_CHARS`] characters. Every loader's messages go through it.
+pub(crate) fn one_line(message: &str) -> String {
+    let invisible = |c: char| matches!(c, '\u{feff}' | '\u{200b}'..='\u{200f}' | '\u{2028}'..='\u{202e}' | '\u{2060}'..='\u{2064}');
     let mut s = String::new();
-    for c in message.trim().chars() {
+    for (i, c) in message.trim().chars().enumerate() {
+        if i == MAX_MESSAGE_CHARS {
+            s.push_str("...");
+            break;
+        }
         if c.is_control() {
             s.extend(c.escape_default());
+        } else if invisible(c) {
+            s.extend(c.escape_unicode());
         } else {
             s.push(c);
         }
