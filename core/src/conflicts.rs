@@ -1,5 +1,5 @@
 //! The conflicts of a flown track, measured against the world in force at
-//! each instant: every loss of separation, every entry into weather (grown
+//! each instant (and its closest approach to other aircraft, [`closest`]): every loss of separation, every entry into weather (grown
 //! by its margin) and every entry into a static area, each with when it
 //! began and ended and how bad it got.
 //!
@@ -10,6 +10,7 @@
 
 use crate::model::airspace::{Area, Traffic, Weather};
 use crate::model::geometry::{TOUCH_EPS, Vec2};
+use crate::plan::Separation;
 use crate::rules::LIMIT_EPS;
 
 /// What a conflict is with.
@@ -123,10 +124,9 @@ pub fn conflicts(
                 });
             }
         }
-        for (k, e) in epochs.iter().enumerate() {
-            let end = epochs.get(k + 1).map_or(f64::INFINITY, |n| n.from_s);
-            let (lo, hi) = (ta.max(e.from_s), tb.min(end));
-            if lo > hi || (lo == hi && tb > ta && hi == end) {
+        for (lo, hi, end, e) in in_force_during(ta, tb, epochs) {
+            // An instant at the end of an epoch belongs to the next one.
+            if lo == hi && tb > ta && hi == end {
                 continue;
             }
             for w in e.weather {
@@ -166,6 +166,46 @@ pub fn conflicts(
     }
     out.sort_by(|a, b| a.from_s.total_cmp(&b.from_s));
     out
+}
+
+/// The closest approach of the traffic in force at each instant to a flown
+/// track (positions with the times they are reached): the distance, when,
+/// and with whom; `None` when no aircraft is there while it is flown.
+pub fn closest(track: &[(Vec2, f64)], epochs: &[InForce<'_>]) -> Option<Separation> {
+    let mut best: Option<Separation> = None;
+    for w in track.windows(2) {
+        let ((a, ta), (b, tb)) = (w[0], w[1]);
+        let at = |t: f64| a + (b - a) * ((t - ta) / (tb - ta));
+        for (lo, hi, _, e) in in_force_during(ta, tb, epochs) {
+            let (pa, pb) = (at(lo), at(hi));
+            for x in e.traffic {
+                if let Some((d, t)) = x.closest_approach(pa, lo, pb, hi)
+                    && best.as_ref().is_none_or(|b| d < b.distance_nmi)
+                {
+                    best = Some(Separation {
+                        distance_nmi: d,
+                        time_s: t,
+                        callsign: x.callsign.clone(),
+                    });
+                }
+            }
+        }
+    }
+    best
+}
+
+/// The part `[lo, hi]` of the leg flown from `ta` to `tb` that each epoch
+/// is in force for, with the time that epoch ends: `(lo, hi, end, epoch)`.
+fn in_force_during<'e, 'a>(
+    ta: f64,
+    tb: f64,
+    epochs: &'e [InForce<'a>],
+) -> impl Iterator<Item = (f64, f64, f64, &'e InForce<'a>)> {
+    epochs.iter().enumerate().filter_map(move |(k, e)| {
+        let end = epochs.get(k + 1).map_or(f64::INFINITY, |n| n.from_s);
+        let (lo, hi) = (ta.max(e.from_s), tb.min(end));
+        (lo <= hi).then_some((lo, hi, end, e))
+    })
 }
 
 /// Where on `[lo, hi]` a rule is broken: `broken(t0, t1)` says whether it

@@ -9,7 +9,7 @@
 //! scenario's gates. If no route exists under the new forecast, it keeps the
 //! route it has and the flight report says so.
 
-use crate::conflicts::{Conflict, InForce, conflicts};
+use crate::conflicts::{Conflict, InForce, closest, conflicts};
 use crate::error::Error;
 use crate::model::airspace::{CellId, Traffic, Weather};
 use crate::model::geometry::{Vec2, heading_deg};
@@ -313,7 +313,6 @@ impl Simulator {
             .zip(&self.times)
             .map(|(&c, &t)| (grid.centre(c), t))
             .collect();
-        let min_separation = closest(&track, &self.epochs);
         let in_force: Vec<InForce<'_>> = self
             .epochs
             .iter()
@@ -323,6 +322,7 @@ impl Simulator {
                 traffic: &e.traffic,
             })
             .collect();
+        let min_separation = closest(&track, &in_force);
         let conflicts = conflicts(
             &track,
             &self.scenario.restricted,
@@ -362,35 +362,4 @@ pub fn fly(s: &Scenario, options: SearchOptions) -> Result<Flight, Error> {
     let mut sim = Simulator::new(s, options)?;
     sim.advance(f64::INFINITY)?;
     Ok(sim.flight())
-}
-
-/// The closest approach of the traffic in force at each moment to a flown
-/// track.
-fn closest(track: &[(Vec2, f64)], epochs: &[Epoch]) -> Option<Separation> {
-    let mut best: Option<Separation> = None;
-    for w in track.windows(2) {
-        let ((a, ta), (b, tb)) = (w[0], w[1]);
-        let at = |t: f64| a + (b - a) * ((t - ta) / (tb - ta));
-        for (k, e) in epochs.iter().enumerate() {
-            let end = epochs.get(k + 1).map_or(f64::INFINITY, |n| n.from_s);
-            let lo = ta.max(e.from_s);
-            let hi = tb.min(end);
-            if lo > hi {
-                continue;
-            }
-            let (pa, pb) = (at(lo), at(hi));
-            for x in &e.traffic {
-                if let Some((d, t)) = x.closest_approach(pa, lo, pb, hi)
-                    && best.as_ref().is_none_or(|b| d < b.distance_nmi)
-                {
-                    best = Some(Separation {
-                        distance_nmi: d,
-                        time_s: t,
-                        callsign: x.callsign.clone(),
-                    });
-                }
-            }
-        }
-    }
-    best
 }
