@@ -117,19 +117,18 @@ pub fn relaxations(rules: &Rules, options: RelaxOptions) -> Result<Relaxations, 
     candidates.retain(|&a| a > rules.limits.amax_deg);
     candidates.sort_by(f64::total_cmp);
     candidates.dedup();
-    for a in candidates {
+    let with_amax = |a: f64| {
         let mut r = rules.clone();
-        r.limits.amax_deg = a.min(180.0);
-        match plans(r)? {
-            Some(true) => {
-                out.amax_deg = Some(a.min(180.0));
-                break;
-            }
-            Some(false) => {}
-            None => {
-                out.stopped = Some(Relaxable::Amax);
-                return Ok(out);
-            }
+        r.limits.amax_deg = a;
+        r
+    };
+    let amaxes = candidates.into_iter().map(|a| a.min(180.0));
+    match first_that_plans(amaxes, with_amax, &mut plans)? {
+        Scan::Found(a) => out.amax_deg = Some(a),
+        Scan::NoneWorks => {}
+        Scan::Stopped => {
+            out.stopped = Some(Relaxable::Amax);
+            return Ok(out);
         }
     }
 
@@ -179,22 +178,45 @@ pub fn relaxations(rules: &Rules, options: RelaxOptions) -> Result<Relaxations, 
     // every step in turn.
     if rules.time.is_some() {
         let steps = (MAX_DELAY_S / DELAY_STEP_S) as u32;
-        for k in 1..=steps {
-            let delay = k as f64 * DELAY_STEP_S;
+        let delays = (1..=steps).map(|k| k as f64 * DELAY_STEP_S);
+        let later = |delay: f64| {
             let mut r = rules.clone();
             r.t0 = rules.t0 + delay;
-            match plans(r)? {
-                Some(true) => {
-                    out.departure_delay_s = Some(delay);
-                    break;
-                }
-                Some(false) => {}
-                None => {
-                    out.stopped = Some(Relaxable::DepartureDelay);
-                    return Ok(out);
-                }
-            }
+            r
+        };
+        match first_that_plans(delays, later, &mut plans)? {
+            Scan::Found(d) => out.departure_delay_s = Some(d),
+            Scan::NoneWorks => {}
+            Scan::Stopped => out.stopped = Some(Relaxable::DepartureDelay),
         }
     }
     Ok(out)
+}
+
+/// How a scan of candidates in order ended.
+enum Scan {
+    /// The first candidate whose rules plan a route.
+    Found(f64),
+    /// None of them does.
+    NoneWorks,
+    /// The time budget ran out first.
+    Stopped,
+}
+
+/// Plans with `rules_of(c)` for each candidate `c` in order, until one
+/// gives a route; `plans` says whether a route was found, or `None` when
+/// the budget ran out.
+fn first_that_plans(
+    candidates: impl Iterator<Item = f64>,
+    rules_of: impl Fn(f64) -> Rules,
+    plans: &mut impl FnMut(Rules) -> Result<Option<bool>, Error>,
+) -> Result<Scan, Error> {
+    for c in candidates {
+        match plans(rules_of(c))? {
+            Some(true) => return Ok(Scan::Found(c)),
+            Some(false) => {}
+            None => return Ok(Scan::Stopped),
+        }
+    }
+    Ok(Scan::NoneWorks)
 }
