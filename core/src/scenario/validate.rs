@@ -14,11 +14,21 @@ use crate::model::geometry::{Rect, Shape, Vec2, polygon_area, v2};
 use crate::model::moves::Neighborhood;
 use crate::model::polygon::polygon_self_intersects;
 
+/// A number as a message shows it: in full where that is short, else in
+/// scientific notation (1e300, not 301 digits).
+fn shown(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-6..1e15).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 pub(super) fn finite(at: &At, x: f64) -> Result<f64, Invalid> {
     if x.is_finite() {
         Ok(x)
     } else {
-        at.err(format!("expected a finite number, found {x}"))
+        at.err(format!("expected a finite number, found {}", shown(x)))
     }
 }
 
@@ -27,7 +37,10 @@ pub(super) fn positive(at: &At, x: f64) -> Result<f64, Invalid> {
     if x > 0.0 {
         Ok(x)
     } else {
-        at.err(format!("expected a number greater than 0, found {x}"))
+        at.err(format!(
+            "expected a number greater than 0, found {}",
+            shown(x)
+        ))
     }
 }
 
@@ -36,7 +49,10 @@ pub(super) fn non_negative(at: &At, x: f64) -> Result<f64, Invalid> {
     if x >= 0.0 {
         Ok(x)
     } else {
-        at.err(format!("expected a number of at least 0, found {x}"))
+        at.err(format!(
+            "expected a number of at least 0, found {}",
+            shown(x)
+        ))
     }
 }
 
@@ -157,7 +173,8 @@ pub(super) fn grid_values(root: &At, grid: &Grid) -> Result<(), Invalid> {
     let cell = finite(&g.key("cell_nmi"), grid.cell_nmi)?;
     if !(MIN_CELL_NMI..=MAX_CELL_NMI).contains(&cell) {
         return g.key("cell_nmi").err(format!(
-            "expected a cell size from {MIN_CELL_NMI} to {MAX_CELL_NMI} nmi, found {cell}"
+            "expected a cell size from {MIN_CELL_NMI} to {MAX_CELL_NMI} nmi, found {}",
+            shown(cell)
         ));
     }
     let across = grid.cols.max(grid.rows) as f64 * cell;
@@ -202,7 +219,8 @@ pub(super) fn query_values(
     let speed = positive(&a.key("speed_kt"), aircraft.speed_kt)?;
     if speed > MAX_SPEED_KT {
         return a.key("speed_kt").err(format!(
-            "expected a speed above 0 and at most {MAX_SPEED_KT} kt, found {speed}"
+            "expected a speed above 0 and at most {MAX_SPEED_KT} kt, found {}",
+            shown(speed)
         ));
     }
     if let Some(h) = aircraft.initial_heading_deg {
@@ -212,7 +230,8 @@ pub(super) fn query_values(
     let amax_deg = finite(&l.key("amax_deg"), limits.amax_deg)?;
     if !(0.0..=180.0).contains(&amax_deg) {
         return l.key("amax_deg").err(format!(
-            "expected a turn limit from 0 to 180 degrees, found {amax_deg}"
+            "expected a turn limit from 0 to 180 degrees, found {}",
+            shown(amax_deg)
         ));
     }
     if let Some(d) = limits.dmax_nmi {
